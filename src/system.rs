@@ -19,6 +19,9 @@ use crate::elements::{
 };
 use crate::math::{cardan_rates, frame_from_axes, rotation_from_cardan, Mat3, Vec3};
 use crate::motion::TimeFunction;
+use crate::track::frame::TrackFrameState;
+use crate::track::run::{TrackRun, TrackView};
+use std::sync::Arc;
 
 /// Standard gravity [m/s²] (ISO 80000-3).
 pub const STANDARD_GRAVITY: f64 = 9.806_65;
@@ -68,6 +71,7 @@ pub struct SystemBuilder {
     motions: Vec<Option<GroundMotion>>,
     elements: Vec<ElementEntry>,
     gravity: Option<Vec3>,
+    track: Option<Arc<TrackRun>>,
 }
 
 impl SystemBuilder {
@@ -82,6 +86,12 @@ impl SystemBuilder {
     /// Set the field acceleration acting on every body [m/s²].
     pub fn gravity(&mut self, g: Vec3) -> &mut Self {
         self.gravity = Some(g);
+        self
+    }
+
+    /// Run the system on track: bodies relative to the run's moving track frame.
+    pub fn track(&mut self, run: Arc<TrackRun>) -> &mut Self {
+        self.track = Some(run);
         self
     }
 
@@ -242,6 +252,7 @@ impl SystemBuilder {
                 .gravity
                 .unwrap_or(Vec3::new(0.0, 0.0, -STANDARD_GRAVITY)),
             track_energy: true,
+            track: self.track,
         })
     }
 }
@@ -284,6 +295,9 @@ pub struct System {
     pub gravity: Vec3,
     /// Whether the state carries the dissipated-energy accumulator.
     pub track_energy: bool,
+    /// The run on track: when set, bodies are described relative to the vehicle's
+    /// moving track frame (`docs/track.md` §4) and ground markers are fixed in it.
+    pub track: Option<Arc<TrackRun>>,
 }
 
 const _: () = {
@@ -310,6 +324,8 @@ pub struct Workspace {
     pub fault: Option<(ElementId, f64)>,
     /// First such fault since the workspace was created (kept for error reports).
     pub first_fault: Option<(ElementId, f64)>,
+    /// The vehicle's track frame at the last evaluation (runs on track only).
+    pub frame: Option<TrackFrameState>,
 }
 
 impl Workspace {
@@ -327,6 +343,7 @@ impl Workspace {
             torque: vec![Vec3::zeros(); nb],
             fault: None,
             first_fault: None,
+            frame: None,
         }
     }
 }
@@ -444,6 +461,7 @@ impl System {
     /// Evaluate all elements at (t, y) into the workspace (kinematics, outputs, loads).
     pub fn evaluate_elements(&self, t: f64, y: &[f64], ws: &mut Workspace) {
         self.update_kinematics(t, y, ws);
+        ws.frame = self.track.as_ref().map(|r| r.frame(t));
         for f in ws.force.iter_mut() {
             *f = Vec3::zeros();
         }
@@ -463,6 +481,10 @@ impl System {
                 j: &ws.markers[e.j.0],
                 signals: before,
                 states: &y[nb12 + x0..nb12 + x1],
+                track: match (&self.track, &ws.frame) {
+                    (Some(run), Some(frame)) => Some(TrackView { run, frame }),
+                    _ => None,
+                },
             };
             let mut sinks = ElementSinks {
                 signals: extra,
@@ -501,10 +523,33 @@ impl System {
             let rates = cardan_rates(&angles, &st.omega_body);
             dy[qi..qi + 3].copy_from_slice(st.velocity.as_slice());
             dy[qi + 3..qi + 6].copy_from_slice(rates.as_slice());
-            let acc = ws.force[k] / b.mass + self.gravity;
             let torque_body = st.rotation.transpose() * ws.torque[k];
-            let jw = b.inertia * st.omega_body;
-            let wdot = self.inv_inertia[k] * (torque_body - st.omega_body.cross(&jw));
+            let (acc, wdot) = match &ws.frame {
+                None => {
+                    let jw = b.inertia * st.omega_body;
+                    (
+                        ws.force[k] / b.mass + self.gravity,
+                        self.inv_inertia[k] * (torque_body - st.omega_body.cross(&jw)),
+                    )
+                }
+                Some(f) => {
+                    // Relative to the moving frame (docs/track.md §4): a_rel = F/m + g −
+                    // (a_O + α×r + ω×(ω×r) + 2ω×v_rel); with Ω = ω_rel + Rᵀω_f the absolute
+                    // angular velocity (body axes), J Ω̇ = M − Ω×JΩ and
+                    // ω̇_rel = Ω̇ + ω_rel×(Rᵀω_f) − Rᵀα_f.
+                    let g = f.rotation.transpose() * self.gravity;
+                    let acc = ws.force[k] / b.mass + g
+                        - f.absolute_acceleration(&st.position, &st.velocity, &Vec3::zeros());
+                    let rt = st.rotation.transpose();
+                    let wf = rt * f.angular_velocity;
+                    let big = st.omega_body + wf;
+                    let jw = b.inertia * big;
+                    let wdot = self.inv_inertia[k] * (torque_body - big.cross(&jw))
+                        + st.omega_body.cross(&wf)
+                        - rt * f.angular_acceleration;
+                    (acc, wdot)
+                }
+            };
             dy[ui..ui + 3].copy_from_slice(acc.as_slice());
             dy[ui + 3..ui + 6].copy_from_slice(wdot.as_slice());
         }

@@ -18,6 +18,7 @@ mod friction_surface;
 mod joint;
 pub mod spec;
 mod table_spring;
+pub mod wheel_rail;
 
 pub use applied_force::{AppliedForce, AppliedForceSpec, AppliedForceType};
 pub use axlebox_lenoir::{
@@ -29,6 +30,7 @@ pub use friction_spring::{FrictionSpring, FrictionSpringSpec, FrictionSpringType
 pub use friction_surface::{FrictionSurface, FrictionSurfaceSpec, FrictionSurfaceType, NormalLoad};
 pub use joint::{Joint, JointKind, JointKindSpec, JointSpec, JointType};
 pub use table_spring::{TableSpring, TableSpringSpec, TableSpringType};
+pub use wheel_rail::{WheelRail, WheelRailSpec, WheelRailType};
 
 use crate::bodies::MarkerState;
 use crate::math::Vec3;
@@ -54,6 +56,7 @@ macro_rules! element_kinds {
             FrictionSpring($crate::elements::FrictionSpring) friction_spring, friction_spring_type: $crate::elements::FrictionSpringSpec, $crate::elements::FrictionSpringType;
             AppliedForce($crate::elements::AppliedForce) applied_force, applied_force_type: $crate::elements::AppliedForceSpec, $crate::elements::AppliedForceType;
             AxleboxLenoir($crate::elements::AxleboxLenoir) axlebox_lenoir, axlebox_lenoir_type: $crate::elements::AxleboxLenoirSpec, $crate::elements::AxleboxLenoirType;
+            WheelRail($crate::elements::WheelRail) wheel_rail, wheel_rail_type: $crate::elements::WheelRailSpec, $crate::elements::WheelRailType;
         }
     };
 }
@@ -99,6 +102,8 @@ pub struct ElementInput<'a> {
     pub signals: &'a [f64],
     /// The element's internal states ([`ForceElement::state_names`]; empty for most).
     pub states: &'a [f64],
+    /// The track and the vehicle's track frame (runs on track only).
+    pub track: Option<crate::track::run::TrackView<'a>>,
 }
 
 impl<'a> ElementInput<'a> {
@@ -110,6 +115,7 @@ impl<'a> ElementInput<'a> {
             j,
             signals,
             states: &[],
+            track: None,
         }
     }
 }

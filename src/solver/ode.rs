@@ -312,6 +312,11 @@ fn tolerances(system: &System, settings: &OdeSettings) -> Vec<f64> {
     atol
 }
 
+/// Watches a run: called with `(t, None)` after every step and with `(t, Some(state))` at
+/// every output sample; returning a reason stops the run there (e.g. a derailment), the
+/// samples so far kept.
+pub type Monitor<'a> = dyn FnMut(f64, Option<&[f64]>) -> Option<String> + 'a;
+
 /// Integrate `system` from `y0` at `t0` to `t_end`, sampling every `dt_out` (and at
 /// `t_end`). `progress` is called with the current time after each step.
 pub fn integrate(
@@ -322,6 +327,23 @@ pub fn integrate(
     dt_out: f64,
     settings: &OdeSettings,
     progress: &mut dyn FnMut(f64),
+) -> Run {
+    let mut monitor = |t: f64, _: Option<&[f64]>| {
+        progress(t);
+        None
+    };
+    integrate_monitored(system, y0, t0, t_end, dt_out, settings, &mut monitor)
+}
+
+/// [`integrate`] under a [`Monitor`] that may stop the run at an output sample.
+pub fn integrate_monitored(
+    system: &System,
+    y0: &[f64],
+    t0: f64,
+    t_end: f64,
+    dt_out: f64,
+    settings: &OdeSettings,
+    progress: &mut Monitor<'_>,
 ) -> Run {
     match (settings.jacobian, settings.linear_solver) {
         (JacobianScheme::DenseFd, _) => {
@@ -365,7 +387,7 @@ fn drive<'a, Eqn, S>(
     dt_out: f64,
     settings: &OdeSettings,
     out: &mut Trajectory,
-    progress: &mut dyn FnMut(f64),
+    progress: &mut Monitor<'_>,
 ) -> (Result<(), (f64, String)>, SolveInfo)
 where
     Eqn: diffsol::OdeEquations<T = f64> + 'a,
@@ -392,7 +414,7 @@ fn integrate_dense_fd(
     t_end: f64,
     dt_out: f64,
     settings: &OdeSettings,
-    progress: &mut dyn FnMut(f64),
+    progress: &mut Monitor<'_>,
 ) -> Run {
     let n = system.n_states();
     let ws = RefCell::new(Workspace::new(system));
@@ -536,7 +558,7 @@ fn run_loop<'a, Eqn, S>(
     dt_out: f64,
     settings: &OdeSettings,
     out: &mut Trajectory,
-    progress: &mut dyn FnMut(f64),
+    progress: &mut Monitor<'_>,
 ) -> Result<(), (f64, String)>
 where
     Eqn: diffsol::OdeEquations<T = f64> + 'a,
@@ -607,8 +629,13 @@ where
                 out.y.push(buf.clone_as_vec());
             }
             next += 1;
+            if let Some(stop) = out.y.last().and_then(|y| progress(ts, Some(y))) {
+                return Err((ts, stop));
+            }
         }
-        progress(t_now);
+        if let Some(stop) = progress(t_now, None) {
+            return Err((t_now, stop));
+        }
         if matches!(reason, OdeSolverStopReason::TstopReached) || t_now >= t_end {
             return Ok(());
         }

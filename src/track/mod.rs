@@ -12,6 +12,7 @@ pub mod irregularity;
 pub mod psd;
 pub mod rig;
 pub mod rng;
+pub mod run;
 pub mod spectral;
 pub mod synthesis;
 

@@ -1,0 +1,408 @@
+//! The wheel–rail contact element: one per wheelset (both wheels), fed by the wheelset's
+//! motion relative to the local track frame and by the rails' irregular position
+//! (`docs/wheel-rail.md` §5). Contact levels:
+//!
+//! - **linear**: conical geometry r = r₀ ± λ·d, contact angle δ₀ + ε·d/b, Kalker's linear
+//!   creep (given f₁₁ … f₃₃, or Kalker's coefficients on the Hertz ellipse), switches for the
+//!   gravitational stiffness (normal force tilted by δ) and for spin;
+//! - **conicity**: the same geometry at an equivalent conicity, Hertz ellipse at nominal
+//!   curvatures, saturated creep forces (Polach, Shen–Hedrick–Elkins or FASTSIM), and the
+//!   flange as a stiff lateral stop after the flangeway clearance;
+//! - **profile**: tabulated S1002/UIC60 (or any profiles) geometry with up to two elastic
+//!   patches per wheel (`crate::contact::patch_table`).
+//!
+//! Normal loads come from elastic penetration (linear spring or Hertz δ^{3/2}, with a
+//! normal damper), unilateral: a wheel may lift and its load is then zero, never
+//! negative. Creepages are computed from the absolute velocity of the wheel material at
+//! each contact point (the rails are fixed in the ground; their irregular position moves
+//! the contact point), so the track curvature, the yaw rate and the rolling-radius
+//! difference enter exactly.
+
+mod kinematics;
+mod spec;
+
+pub use kinematics::{ContactAxes, WheelsetPose};
+pub use spec::{WheelRailSpec, WheelRailType};
+
+use super::{ElementInput, ElementOutput, ElementSinks, ForceElement};
+use crate::contact::hertz::HertzShape;
+use crate::contact::tangential::{
+    ContactEllipse, CreepForces, Creepages, Material, TangentialModel,
+};
+use crate::math::Vec3;
+
+/// Conical (linear) contact geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConicalGeometry {
+    /// (Equivalent) conicity λ [-].
+    pub conicity: f64,
+    /// Contact angle at the centred position δ₀ [rad].
+    pub contact_angle: f64,
+    /// Contact-angle coefficient ε: δ = δ₀ + ε·d/b [-].
+    pub contact_angle_coefficient: f64,
+    /// Roll coefficient σ: the wheel's height at the contact changes by σ·d, so the
+    /// wheelset rolls by σ·y/b on the rails (0: no roll, as Klingel's kinematics) [-].
+    pub roll_coefficient: f64,
+}
+
+/// Contact geometry of a level.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Geometry {
+    /// Linear or equivalent-conicity geometry.
+    Conical(ConicalGeometry),
+}
+
+/// Normal contact law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NormalLaw {
+    /// N = k·δ + c·δ̇ (δ the normal approach), N ≥ 0.
+    Linear {
+        /// Stiffness [N/m].
+        stiffness: f64,
+        /// Damping [N·s/m].
+        damping: f64,
+    },
+    /// Hertz: N = (δ/δ₁)^{3/2} + c·δ̇, δ₁ the approach under 1 N, N ≥ 0.
+    Hertz {
+        /// Damping [N·s/m].
+        damping: f64,
+    },
+}
+
+/// Tangential contact law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CreepLaw {
+    /// Kalker's linear law with constant coefficients: Fx = −f₁₁ξ, Fy = −f₂₂η − f₂₃φ,
+    /// Mz = f₂₃η − f₃₃φ.
+    Constant {
+        /// f₁₁ [N].
+        f11: f64,
+        /// f₂₂ [N].
+        f22: f64,
+        /// f₂₃ [N·m].
+        f23: f64,
+        /// f₃₃ [N·m²].
+        f33: f64,
+    },
+    /// A model of `crate::contact::tangential` on each patch's Hertz ellipse.
+    Model(TangentialModel),
+}
+
+/// The flange as a lateral stop (equivalent-conicity level).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlangeStop {
+    /// Flangeway clearance: lateral shift of a wheel toward its rail before flange contact [m].
+    pub clearance: f64,
+    /// Lateral stiffness [N/m].
+    pub stiffness: f64,
+    /// Lateral damping [N·s/m].
+    pub damping: f64,
+}
+
+/// The contact element of one wheelset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelRail {
+    /// Nominal rolling radius r₀ [m].
+    pub rolling_radius: f64,
+    /// Half the distance between the nominal contact points b [m].
+    pub half_spacing: f64,
+    /// Geometry.
+    pub geometry: Geometry,
+    /// Normal law.
+    pub normal: NormalLaw,
+    /// Tangential law.
+    pub creep: CreepLaw,
+    /// Hertz shape at nominal curvatures (conical levels; the profile level has one per patch).
+    pub shape: HertzShape,
+    /// Elastic constants.
+    pub material: Material,
+    /// Wheel–rail friction coefficient μ [-].
+    pub friction: f64,
+    /// Spin creepage included.
+    pub spin: bool,
+    /// Normal force tilted by the contact angle (the gravitational stiffness).
+    pub gravitational_stiffness: bool,
+    /// Flange stop (equivalent-conicity level).
+    pub flange: Option<FlangeStop>,
+    /// Largest lateral shift of a wheel toward its rail before the run stops as a
+    /// derailment (conical levels; the profile level stops at the table's edge) [m].
+    pub derailment_shift: f64,
+    /// Wheelset spin inertia for the gyroscopic couple of the nominal spin [kg·m²] (0: none).
+    pub spin_inertia: f64,
+}
+
+/// Signals of the element, in order (index 0 is the primary one).
+pub const SIGNALS: &[&str] = &[
+    "sum_y",
+    "y",
+    "yaw",
+    "roll",
+    "q_left",
+    "q_right",
+    "y_left",
+    "y_right",
+    "fx_left",
+    "fx_right",
+    "fy_left",
+    "fy_right",
+    "contact_y_left",
+    "contact_y_right",
+    "flange_left",
+    "flange_right",
+    "patches_left",
+    "patches_right",
+    "derailed",
+];
+
+/// One contact patch prepared for the force computation.
+#[derive(Debug, Clone, Copy)]
+struct Patch {
+    /// Contact point, local track axes (absolute position) [m].
+    point: Vec3,
+    /// Contact angle [rad].
+    angle: f64,
+    /// Vertical penetration (positive: in contact) [m].
+    penetration: f64,
+    /// Hertz shape of this patch.
+    shape: HertzShape,
+}
+
+/// Loads of one wheel, local track axes (on the wheel).
+#[derive(Debug, Clone, Copy, Default)]
+struct WheelLoads {
+    force: Vec3,
+    moment: Vec3,
+    creep_x: f64,
+    creep_y: f64,
+    contact_y: f64,
+    normal: f64,
+    flange: f64,
+    patches: usize,
+    power_loss: f64,
+    energy: f64,
+}
+
+impl WheelRail {
+    fn hertz_unit_approach(&self, shape: &HertzShape) -> f64 {
+        shape.contact(1.0, &self.material).approach
+    }
+
+    /// Loads from one patch on wheel `sign`, accumulated into `w`.
+    fn patch_loads(
+        &self,
+        pose: &WheelsetPose,
+        sign: f64,
+        p: &Patch,
+        rail_rate: &Vec3,
+        w: &mut WheelLoads,
+    ) {
+        let delta_dir = if self.gravitational_stiffness {
+            p.angle
+        } else {
+            0.0
+        };
+        let axes = ContactAxes::new(sign, delta_dir);
+        let slip = pose.material_velocity(&p.point) - rail_rate;
+        let cos_d = p.angle.cos();
+        let approach = p.penetration * cos_d;
+        if approach <= 0.0 {
+            return;
+        }
+        let approach_rate = -slip.dot(&axes.n);
+        let (elastic, damping, energy) = match self.normal {
+            NormalLaw::Linear { stiffness, damping } => (
+                stiffness * approach,
+                damping,
+                0.5 * stiffness * approach * approach,
+            ),
+            NormalLaw::Hertz { damping } => {
+                let d1 = self.hertz_unit_approach(&p.shape);
+                let n = (approach / d1).powf(1.5);
+                (n, damping, 0.4 * n * approach)
+            }
+        };
+        let n = (elastic + damping * approach_rate).max(0.0);
+        if n <= 0.0 {
+            return;
+        }
+        let v = pose.speed.max(1e-3);
+        let c = Creepages {
+            xi: slip.dot(&axes.tx) / v,
+            eta: slip.dot(&axes.ty) / v,
+            phi: if self.spin {
+                pose.omega.dot(&axes.n) / v
+            } else {
+                0.0
+            },
+        };
+        let f: CreepForces = match self.creep {
+            CreepLaw::Constant { f11, f22, f23, f33 } => CreepForces {
+                fx: -f11 * c.xi,
+                fy: -f22 * c.eta - f23 * c.phi,
+                mz: f23 * c.eta - f33 * c.phi,
+            },
+            CreepLaw::Model(m) => {
+                let h = p.shape.contact(n, &self.material);
+                let e = ContactEllipse { a: h.a, b: h.b };
+                m.forces(e, n, c, self.friction, &self.material)
+            }
+        };
+        let force = axes.n * n + axes.tx * f.fx + axes.ty * f.fy;
+        let moment = (p.point - pose.centre).cross(&force) + axes.n * f.mz;
+        w.force += force;
+        w.moment += moment;
+        w.creep_x += f.fx;
+        w.creep_y += f.fy;
+        w.contact_y += n * p.point.y;
+        w.normal += n;
+        w.patches += 1;
+        // creep power: −(F_t·v_slip,t + M_z·ω_n), ≥ 0 for a dissipative law
+        w.power_loss -= f.fx * c.xi * v + f.fy * c.eta * v + f.mz * c.phi * v;
+        w.power_loss += damping * approach_rate * approach_rate;
+        w.energy += energy;
+    }
+
+    /// Loads of both wheels `[left, right]` and whether a wheel is past the derailment limit.
+    fn wheel_loads(
+        &self,
+        pose: &WheelsetPose,
+        rails: &[crate::track::run::RailOffset; 2],
+    ) -> ([WheelLoads; 2], bool) {
+        let mut out = [WheelLoads::default(); 2];
+        let mut derailed = false;
+        let axle = pose.axle();
+        let down = pose.down();
+        match &self.geometry {
+            Geometry::Conical(g) => {
+                for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
+                    let rail = &rails[k];
+                    let d = sign * (pose.centre.y - rail.lateral);
+                    let radius = self.rolling_radius + g.conicity * d;
+                    let angle =
+                        g.contact_angle + g.contact_angle_coefficient * d / self.half_spacing;
+                    let arm = axle * (sign * self.half_spacing);
+                    let point = pose.centre + arm + down * radius;
+                    let height =
+                        pose.centre + arm + down * (self.rolling_radius + g.roll_coefficient * d);
+                    let patch = Patch {
+                        point,
+                        angle,
+                        penetration: rail.vertical - height.z,
+                        shape: self.shape,
+                    };
+                    let rate = Vec3::new(0.0, rail.lateral_rate, rail.vertical_rate);
+                    let w = &mut out[k];
+                    self.patch_loads(pose, sign, &patch, &rate, w);
+                    if let Some(fl) = &self.flange {
+                        let gap = d - fl.clearance;
+                        if gap > 0.0 {
+                            let rel_rate = sign * (pose.velocity.y - rail.lateral_rate);
+                            let push = (fl.stiffness * gap + fl.damping * rel_rate).max(0.0);
+                            let force = Vec3::new(0.0, -sign * push, 0.0);
+                            let at = pose.centre
+                                + axle * (sign * self.half_spacing)
+                                + down * self.rolling_radius;
+                            w.force += force;
+                            w.moment += (at - pose.centre).cross(&force);
+                            w.flange = push;
+                            w.power_loss += fl.damping * rel_rate * rel_rate;
+                            w.energy += 0.5 * fl.stiffness * gap * gap;
+                        }
+                    }
+                    if d > self.derailment_shift {
+                        derailed = true;
+                    }
+                }
+            }
+        }
+        (out, derailed)
+    }
+}
+
+impl ForceElement for WheelRail {
+    fn evaluate(&self, input: &ElementInput<'_>) -> ElementOutput {
+        let mut extra = [0.0; SIGNALS.len() - 1];
+        let mut sinks = ElementSinks {
+            signals: &mut extra,
+            state_rates: &mut [],
+        };
+        self.evaluate_into(input, &mut sinks)
+    }
+
+    fn evaluate_into(
+        &self,
+        input: &ElementInput<'_>,
+        sinks: &mut ElementSinks<'_>,
+    ) -> ElementOutput {
+        let Some(view) = input.track else {
+            return ElementOutput {
+                signal: f64::NAN,
+                ..ElementOutput::default()
+            };
+        };
+        let m = input.i;
+        let pose = WheelsetPose::new(
+            &view,
+            &m.position,
+            &m.axes,
+            &m.velocity,
+            &m.omega,
+            self.rolling_radius,
+        );
+        let rails = view.run.rails(pose.s, pose.speed);
+        let (wheels, derailed) = self.wheel_loads(&pose, &rails);
+        let mut force = wheels[0].force + wheels[1].force;
+        let mut moment = wheels[0].moment + wheels[1].moment;
+        if self.spin_inertia > 0.0 {
+            // Gyroscopic couple and spin-up of the nominal spin Ω₀ = V/r₀ (docs/wheel-rail.md §5).
+            let axle = pose.axle();
+            let spin = pose.speed / self.rolling_radius;
+            let spin_rate = pose.acceleration / self.rolling_radius;
+            moment -= self.spin_inertia * (spin * pose.omega_body.cross(&axle) + spin_rate * axle);
+        }
+        let to_vehicle = pose.local.rotation;
+        let q = [wheels[0].force.z, wheels[1].force.z];
+        let yr = [-wheels[0].force.y, -wheels[1].force.y];
+        let rail_avg = 0.5 * (rails[0].lateral + rails[1].lateral);
+        let s = &mut sinks.signals;
+        if s.len() + 1 >= SIGNALS.len() {
+            s[0] = pose.centre.y - rail_avg;
+            s[1] = pose.yaw;
+            s[2] = pose.roll;
+            s[3] = q[0];
+            s[4] = q[1];
+            s[5] = yr[0];
+            s[6] = yr[1];
+            s[7] = wheels[0].creep_x;
+            s[8] = wheels[1].creep_x;
+            s[9] = wheels[0].creep_y;
+            s[10] = wheels[1].creep_y;
+            for k in 0..2 {
+                s[11 + k] = if wheels[k].normal > 0.0 {
+                    wheels[k].contact_y / wheels[k].normal - rail_avg
+                } else {
+                    0.0
+                };
+            }
+            s[13] = wheels[0].flange;
+            s[14] = wheels[1].flange;
+            s[15] = wheels[0].patches as f64;
+            s[16] = wheels[1].patches as f64;
+            s[17] = f64::from(u8::from(derailed));
+        }
+        force = to_vehicle * force;
+        moment = to_vehicle * moment;
+        ElementOutput {
+            force,
+            torque: moment,
+            point: m.position,
+            signal: yr[0] + yr[1],
+            power_loss: wheels[0].power_loss + wheels[1].power_loss,
+            energy: wheels[0].energy + wheels[1].energy,
+        }
+    }
+
+    fn signal_names(&self) -> &'static [&'static str] {
+        SIGNALS
+    }
+}

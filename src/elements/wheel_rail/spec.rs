@@ -1,0 +1,285 @@
+//! `[[wheel_rail]]`: schema, validation and build of the wheel–rail contact element.
+
+use super::{ConicalGeometry, CreepLaw, FlangeStop, Geometry, NormalLaw, WheelRail, SIGNALS};
+use crate::contact::fastsim::{FastsimGrid, TractionBound};
+use crate::contact::hertz::HertzShape;
+use crate::contact::saturation::PolachParams;
+use crate::contact::tangential::{Material, TangentialModel};
+use crate::elements::spec::{BuildCx, ElementSpec, Quantity};
+
+crate::element_spec!(
+    /// `[[wheel_rail]]`: wheel–rail contact of one wheelset (`i` the wheelset body, `j` =
+    /// `ground`, `point` its centre); see `docs/wheel-rail.md` §5 for the levels.
+    WheelRailSpec, WheelRailType {
+        /// Contact level: `linear`, `conicity` or `profile`.
+        level: String,
+        /// Nominal rolling radius r₀ [m].
+        rolling_radius: f64,
+        /// Half the distance between the nominal contact points b [m] (0.75 for 1435 mm).
+        contact_half_spacing: f64,
+        /// (Equivalent) conicity λ [-] (linear and conicity levels).
+        conicity: f64,
+        /// Contact angle at the centred position δ₀ [rad] (default: 0 linear, atan λ conicity).
+        contact_angle: f64,
+        /// Contact-angle coefficient ε, δ = δ₀ + ε·d/b [-] (default 0).
+        contact_angle_coefficient: f64,
+        /// Roll coefficient σ: wheel height at the contact r₀ + σ·d (default: the conicity) [-].
+        roll_coefficient: f64,
+        /// Normal force tilted by the contact angle (gravitational stiffness; default true).
+        gravitational_stiffness: bool,
+        /// Spin creepage included (default true).
+        spin: bool,
+        /// Kalker coefficient f₁₁ [N] (linear level; all four or none).
+        f11: f64,
+        /// f₂₂ [N].
+        f22: f64,
+        /// f₂₃ [N·m].
+        f23: f64,
+        /// f₃₃ [N·m²].
+        f33: f64,
+        /// Linear normal stiffness [N/m] (default: Hertz).
+        normal_stiffness: f64,
+        /// Normal damping [N·s/m] (default 1e5).
+        normal_damping: f64,
+        /// Lateral curvature of the wheel tread [1/m] (default 0: a cone; negative concave).
+        wheel_lateral_curvature: f64,
+        /// Lateral curvature of the rail head [1/m] (default 1/0.3: the 300 mm crown).
+        rail_lateral_curvature: f64,
+        /// Shear modulus G [Pa] (default 8.2e10).
+        shear_modulus: f64,
+        /// Poisson's ratio ν [-] (default 0.28).
+        poisson_ratio: f64,
+        /// Wheel–rail friction coefficient μ [-] (required by the saturated laws).
+        friction: f64,
+        /// Creep law: `linear`, `polach`, `she` or `fastsim` (default: linear for the linear
+        /// level, polach otherwise).
+        creep_law: String,
+        /// FASTSIM strips across the ellipse (default 12).
+        fastsim_strips: f64,
+        /// Flangeway clearance [m] (conicity level; default 0.005).
+        flange_clearance: f64,
+        /// Flange stop stiffness [N/m] (default 1e8).
+        flange_stiffness: f64,
+        /// Flange stop damping [N·s/m] (default 1e5).
+        flange_damping: f64,
+        /// Largest lateral shift of a wheel toward its rail before the run stops [m]
+        /// (conical levels; default 0.03).
+        derailment_shift: f64,
+        /// Spin inertia for the gyroscopic couple [kg·m²] (default 0; runs fill it from the body).
+        spin_inertia: f64,
+    }
+);
+
+impl ElementSpec for WheelRailSpec {
+    const SIGNALS: &'static [&'static str] = SIGNALS;
+    fn build(p: &WheelRailType, cx: &mut BuildCx<'_>) -> Option<crate::elements::Element> {
+        let level = cx.require("level", &p.level)?;
+        let r0 = cx.require("rolling_radius", &p.rolling_radius);
+        let b = cx.require("contact_half_spacing", &p.contact_half_spacing);
+        let (r0, b) = (r0?, b?);
+        let r0 = cx.positive("rolling_radius", r0, Quantity::Clearance);
+        let b = cx.positive("contact_half_spacing", b, Quantity::Clearance);
+        let g = cx.or(
+            "shear_modulus",
+            p.shear_modulus,
+            8.2e10,
+            Quantity::Stiffness,
+        );
+        let nu = cx.or("poisson_ratio", p.poisson_ratio, 0.28, Quantity::Factor);
+        let material = match Material::new(g, nu, "") {
+            Ok(m) => m,
+            Err(e) => {
+                cx.err(
+                    if e.field == "g" {
+                        "shear_modulus"
+                    } else {
+                        "poisson_ratio"
+                    },
+                    e.reason,
+                );
+                Material::default()
+            }
+        };
+        let wheel_k = cx.or(
+            "wheel_lateral_curvature",
+            p.wheel_lateral_curvature,
+            0.0,
+            Quantity::Factor,
+        );
+        let rail_k = cx.or(
+            "rail_lateral_curvature",
+            p.rail_lateral_curvature,
+            1.0 / 0.3,
+            Quantity::Factor,
+        );
+        let shape = match HertzShape::new(0.5 / r0.max(1e-6), 0.5 * (wheel_k + rail_k)) {
+            Ok(s) => Some(s),
+            Err(_) => {
+                cx.err(
+                    "rail_lateral_curvature",
+                    format!(
+                        "the lateral curvature sum (wheel {wheel_k} + rail {rail_k} 1/m) must be positive for a Hertz contact"
+                    ),
+                );
+                None
+            }
+        };
+        let friction = p
+            .friction
+            .map(|m| cx.quantity("friction", m, Quantity::FrictionCoefficient));
+        let is_linear = level == "linear";
+        let (geometry, default_law, flange) = match level.as_str() {
+            "linear" | "conicity" => {
+                let lambda = cx.require("conicity", &p.conicity)?;
+                let lambda = cx.quantity("conicity", lambda, Quantity::Angle);
+                if !(0.0..=1.0).contains(&lambda) {
+                    cx.err("conicity", format!("must be in 0 … 1, got {lambda}"));
+                }
+                let d0 = if is_linear { 0.0 } else { lambda.atan() };
+                let geometry = Geometry::Conical(ConicalGeometry {
+                    conicity: lambda,
+                    contact_angle: cx.or("contact_angle", p.contact_angle, d0, Quantity::Angle),
+                    contact_angle_coefficient: cx.or(
+                        "contact_angle_coefficient",
+                        p.contact_angle_coefficient,
+                        0.0,
+                        Quantity::Factor,
+                    ),
+                    roll_coefficient: cx.or(
+                        "roll_coefficient",
+                        p.roll_coefficient,
+                        lambda,
+                        Quantity::Factor,
+                    ),
+                });
+                let flange = (!is_linear).then(|| FlangeStop {
+                    clearance: cx.or(
+                        "flange_clearance",
+                        p.flange_clearance,
+                        0.005,
+                        Quantity::Clearance,
+                    ),
+                    stiffness: cx.or(
+                        "flange_stiffness",
+                        p.flange_stiffness,
+                        1e8,
+                        Quantity::Stiffness,
+                    ),
+                    damping: cx.or("flange_damping", p.flange_damping, 1e5, Quantity::Damping),
+                });
+                (
+                    geometry,
+                    if is_linear { "linear" } else { "polach" },
+                    flange,
+                )
+            }
+            "profile" => {
+                cx.err("level", "the profile level is built by the run from its profile pair (scenario `contact.level = \"profile\"`)");
+                return None;
+            }
+            other => {
+                cx.err(
+                    "level",
+                    format!("unknown contact level `{other}`: use linear, conicity or profile"),
+                );
+                return None;
+            }
+        };
+        let law_name = p
+            .creep_law
+            .clone()
+            .unwrap_or_else(|| default_law.to_string());
+        let fs = [p.f11, p.f22, p.f23, p.f33];
+        let given = fs.iter().filter(|f| f.is_some()).count();
+        let creep = if given == 4 && law_name == "linear" {
+            let mut v = [0.0; 4];
+            for (k, (name, f)) in ["f11", "f22", "f23", "f33"].iter().zip(fs).enumerate() {
+                v[k] = cx.quantity(name, f.unwrap_or(0.0), Quantity::Force);
+                if v[k] < 0.0 {
+                    cx.err(
+                        name,
+                        format!("a Kalker coefficient must be ≥ 0, got {}", v[k]),
+                    );
+                }
+            }
+            CreepLaw::Constant {
+                f11: v[0],
+                f22: v[1],
+                f23: v[2],
+                f33: v[3],
+            }
+        } else {
+            if given > 0 {
+                cx.err(
+                    "f11",
+                    if law_name == "linear" {
+                        "give all four Kalker coefficients f11, f22, f23, f33 or none (then Kalker's on the Hertz ellipse)".to_string()
+                    } else {
+                        format!("Kalker coefficients are used by the `linear` creep law only, not `{law_name}`")
+                    },
+                );
+            }
+            let model = match law_name.as_str() {
+                "linear" => TangentialModel::Linear,
+                "polach" => TangentialModel::Polach(PolachParams::default()),
+                "she" => TangentialModel::ShenHedrickElkins,
+                "fastsim" => {
+                    let strips = cx.or("fastsim_strips", p.fastsim_strips, 12.0, Quantity::Factor);
+                    if !(2.0..=100.0).contains(&strips) || strips.fract() != 0.0 {
+                        cx.err(
+                            "fastsim_strips",
+                            format!("must be a whole number in 2 … 100, got {strips}"),
+                        );
+                    }
+                    let n = strips.clamp(2.0, 100.0) as usize;
+                    TangentialModel::Fastsim {
+                        bound: TractionBound::Elliptic,
+                        grid: FastsimGrid { nx: n, ny: n },
+                    }
+                }
+                other => {
+                    cx.err(
+                        "creep_law",
+                        format!("unknown creep law `{other}`: use linear, polach, she or fastsim"),
+                    );
+                    return None;
+                }
+            };
+            if !matches!(model, TangentialModel::Linear) && friction.is_none() {
+                cx.err(
+                    "friction",
+                    format!("missing: the `{law_name}` creep law needs the friction coefficient"),
+                );
+            }
+            CreepLaw::Model(model)
+        };
+        let damping = cx.or("normal_damping", p.normal_damping, 1e5, Quantity::Damping);
+        let normal = match p.normal_stiffness {
+            Some(k) => NormalLaw::Linear {
+                stiffness: cx.positive("normal_stiffness", k, Quantity::Stiffness),
+                damping,
+            },
+            None => NormalLaw::Hertz { damping },
+        };
+        Some(crate::elements::Element::WheelRail(WheelRail {
+            rolling_radius: r0,
+            half_spacing: b,
+            geometry,
+            normal,
+            creep,
+            shape: shape?,
+            material,
+            friction: friction.unwrap_or(0.0),
+            spin: p.spin.unwrap_or(true),
+            gravitational_stiffness: p.gravitational_stiffness.unwrap_or(true),
+            flange,
+            derailment_shift: cx.or(
+                "derailment_shift",
+                p.derailment_shift,
+                0.03,
+                Quantity::Clearance,
+            ),
+            spin_inertia: cx.or("spin_inertia", p.spin_inertia, 0.0, Quantity::Inertia),
+        }))
+    }
+}
