@@ -4,7 +4,11 @@
 use std::sync::Arc;
 
 use raildyn::solver::{integrate, solve_static, OdeSettings, StaticSettings};
-use raildyn::track::closed_forms::klingel_wavelength;
+use raildyn::system::System;
+use raildyn::track::closed_forms::{
+    critical_speed_2dof, klingel_wavelength, pure_rolling_offset, rigid_bogie_wavelength,
+    SprungWheelset,
+};
 use raildyn::track::frame::SpeedProfile;
 use raildyn::track::geometry_file;
 use raildyn::track::run::TrackRun;
@@ -86,4 +90,190 @@ fn free_wheelset_has_klingel_wavelength() {
         y.iter().cloned().fold(0.0f64, |a, b| a.max(b.abs()))
     );
     assert!((wl / expect - 1.0).abs() < 0.01);
+}
+
+/// The system of `name` on `track` at constant `speed`, in static equilibrium at t = 0.
+fn on_track(
+    name: &str,
+    track: raildyn::track::geometry::TrackGeometry,
+    speed: f64,
+) -> (System, Vec<f64>) {
+    let mut sys = model(name).system.clone();
+    sys.track = Some(Arc::new(TrackRun::new(
+        track,
+        0.0,
+        SpeedProfile::Constant { speed },
+    )));
+    let (y0, _) = solve_static(&sys, &sys.initial_state(), 0.0, &StaticSettings::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    (sys, y0)
+}
+
+/// Growth of the lateral amplitude: max |y| over the last quarter of the run divided by
+/// max |y| over the second quarter (> 1 unstable, < 1 stable).
+fn growth(sys: &System, mut y0: Vec<f64>, t_end: f64) -> f64 {
+    y0[1] += 1e-3;
+    let settings = OdeSettings {
+        rtol: 1e-7,
+        ..OdeSettings::default()
+    };
+    let run = integrate(sys, &y0, 0.0, t_end, 0.002, &settings, &mut |_| {});
+    assert!(
+        matches!(run.outcome, raildyn::solver::Outcome::Completed),
+        "{:?}",
+        run.outcome
+    );
+    let n = run.trajectory.len();
+    let peak = |a: usize, b: usize| {
+        run.trajectory.y[a..b]
+            .iter()
+            .map(|s| s[1].abs())
+            .fold(0.0f64, f64::max)
+    };
+    peak(3 * n / 4, n) / peak(n / 4, n / 2)
+}
+
+/// Catches wrong creepage signs, a missing yaw/lateral coupling or wrong creep-force
+/// directions: transient runs bracket the Routh–Hurwitz critical speed within 1 %.
+#[test]
+fn sprung_wheelset_critical_speed_is_bracketed() {
+    let w = SprungWheelset {
+        mass: 1225.0,
+        yaw_inertia: 750.0,
+        lateral_stiffness: 1.0e6,
+        yaw_stiffness: 1.0e6,
+        r0: 0.46,
+        e: 0.75,
+        conicity: 0.2,
+        f11: 6.0e6,
+        f22: 6.0e6,
+    };
+    let vc = critical_speed_2dof(&w);
+    assert!(vc.is_finite() && vc > 1.0, "closed form {vc}");
+    let track = geometry_file::embedded("straight").unwrap();
+    let below = {
+        let (sys, y0) = on_track("sprung_wheelset.toml", track.clone(), 0.99 * vc);
+        growth(&sys, y0, 3.0)
+    };
+    let above = {
+        let (sys, y0) = on_track("sprung_wheelset.toml", track, 1.01 * vc);
+        growth(&sys, y0, 3.0)
+    };
+    eprintln!("V_c = {vc:.3} m/s; growth at 0.99 V_c {below:.4}, at 1.01 V_c {above:.4}");
+    assert!(
+        below < 1.0 && above > 1.0,
+        "growth {below} below, {above} above V_c = {vc}"
+    );
+}
+
+/// Catches a wrong sign or size of the curvature terms in the creepages or the frame:
+/// a free wheelset in a steady left curve runs at the pure-rolling offset r0·e/(λR),
+/// outward, within 2 %; the mirrored curve gives the mirror image. A free wheelset's
+/// kinematic oscillation is undamped (no dampers to the frame can damp it: ẏ ∝ ψ,
+/// ψ̇ ∝ −y stays a pure oscillator), so the steady offset is the mean over the last
+/// 150 m of circular curve (about 18 Klingel wavelengths).
+#[test]
+fn free_wheelset_curving_offset_and_mirror() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/running/curve_r500.toml");
+    let track = geometry_file::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let expect = pure_rolling_offset(0.46, 0.75, 0.2, 1.0 / 500.0);
+    let mut results = Vec::new();
+    for t in [track.clone(), track.mirrored()] {
+        let speed = 5.0;
+        let (sys, y0) = on_track("free_wheelset.toml", t, speed);
+        let t_end = 420.0 / speed;
+        let settings = OdeSettings {
+            rtol: 1e-7,
+            ..OdeSettings::default()
+        };
+        let run = integrate(&sys, &y0, 0.0, t_end, 0.02, &settings, &mut |_| {});
+        assert!(
+            matches!(run.outcome, raildyn::solver::Outcome::Completed),
+            "{:?}",
+            run.outcome
+        );
+        let mut ws = raildyn::system::Workspace::new(&sys);
+        let mut dy = vec![0.0; sys.n_states()];
+        let e = sys.element_id("contact").unwrap();
+        let (mut y_sum, mut yaw_sum, mut n) = (0.0, 0.0, 0usize);
+        for (t, state) in run.trajectory.t.iter().zip(&run.trajectory.y) {
+            if *t * speed < t_end * speed - 150.0 {
+                continue;
+            }
+            sys.rhs_into(*t, state, &mut ws, &mut dy);
+            y_sum += sys.signal_by_name(&ws, e, "y").unwrap();
+            yaw_sum += sys.signal_by_name(&ws, e, "yaw").unwrap();
+            n += 1;
+        }
+        let (y, yaw) = (y_sum / n as f64, yaw_sum / n as f64);
+        eprintln!(
+            "mean offset {y:.6e} (pure rolling {expect:.6e}), mean yaw {yaw:.3e}, steps {}",
+            run.info.steps
+        );
+        results.push((y, yaw));
+    }
+    let (y_left, yaw_left) = results[0];
+    assert!(
+        (y_left / expect - 1.0).abs() < 0.02,
+        "offset {y_left} vs {expect}"
+    );
+    let (y_right, yaw_right) = results[1];
+    assert!(
+        (y_right + y_left).abs() < 1e-3 * y_left.abs(),
+        "mirror: {y_left} vs {y_right}"
+    );
+    assert!(
+        (yaw_right + yaw_left).abs() < 1e-3 * yaw_left.abs().max(1e-9),
+        "mirror yaw: {yaw_left} vs {yaw_right}"
+    );
+}
+
+/// Wavelength of the lateral motion of body `k` from upward zero crossings after t = 1 s.
+fn wavelength(run: &raildyn::solver::Run, k: usize, speed: f64) -> f64 {
+    let (t, y) = (&run.trajectory.t, &run.trajectory.y);
+    let mut cross = Vec::new();
+    for i in 1..t.len() {
+        let (a, b) = (y[i - 1][k], y[i][k]);
+        if t[i] > 1.0 && a < 0.0 && b >= 0.0 {
+            cross.push(t[i - 1] + (t[i] - t[i - 1]) * (-a) / (b - a));
+        }
+    }
+    assert!(cross.len() >= 3, "too few oscillations: {cross:?}");
+    speed * (cross[cross.len() - 1] - cross[0]) / (cross.len() - 1) as f64
+}
+
+/// Catches a wrong yaw arm of the creep forces or a coupling error between bodies on
+/// track: a rigid bogie oscillates with the rigid-bogie wavelength within 1 %.
+#[test]
+fn rigid_bogie_has_its_kinematic_wavelength() {
+    let speed: f64 = std::env::var("VB")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(2.0);
+    let track = geometry_file::embedded("straight").unwrap();
+    let (sys, mut y0) = on_track("rigid_bogie.toml", track, speed);
+    let expect = rigid_bogie_wavelength(0.46, 0.75, 0.2, 0.9);
+    for b in 0..3 {
+        y0[6 * b + 1] += 2e-3;
+    }
+    let settings = OdeSettings {
+        rtol: 1e-7,
+        ..OdeSettings::default()
+    };
+    let t_end = 3.3 * expect / speed;
+    let run = integrate(&sys, &y0, 0.0, t_end, 0.005, &settings, &mut |_| {});
+    assert!(
+        matches!(run.outcome, raildyn::solver::Outcome::Completed),
+        "{:?}",
+        run.outcome
+    );
+    let wl = wavelength(&run, 1, speed);
+    let last = run.trajectory.last().unwrap();
+    eprintln!("final: frame x {:.3e} ws1 x {:.3e} ws1 pitch {:.3e} ws2 pitch {:.3e} frame pitch {:.3e} ws1 yaw-frame yaw {:.3e}", last[0], last[6], last[10], last[16], last[4], last[11]-last[5]);
+    eprintln!(
+        "rigid bogie wavelength {wl:.4} m (formula {expect:.4} m), {} steps",
+        run.info.steps
+    );
+    assert!((wl / expect - 1.0).abs() < 0.01, "{wl} vs {expect}");
 }
