@@ -20,76 +20,39 @@ fn model(name: &str) -> raildyn::model::Model {
     raildyn::model::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// Catches wrong rolling-radius or yaw terms in the longitudinal creepages and a wrong
+/// lateral creepage: a free wheelset oscillates with Klingel's wavelength within 1 %.
 #[test]
 fn free_wheelset_has_klingel_wavelength() {
-    let m = model("free_wheelset.toml");
-    let mut sys = m.system.clone();
-    let speed: f64 = std::env::var("V")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(5.0);
+    let speed = 5.0;
     let track = geometry_file::embedded("straight").unwrap();
-    sys.track = Some(Arc::new(TrackRun::new(
-        track,
-        0.0,
-        SpeedProfile::Constant { speed },
-    )));
-    let (mut y0, info) =
-        solve_static(&sys, &sys.initial_state(), 0.0, &StaticSettings::default()).unwrap();
-    eprintln!("static {info:?} z = {}", y0[2]);
+    let (sys, mut y0) = on_track("free_wheelset.toml", track, speed);
     y0[1] = 0.002;
     let settings = OdeSettings {
         rtol: 1e-7,
         ..OdeSettings::default()
     };
-    let t_end = 4.0 * 8.25 / speed;
-    let run = integrate(&sys, &y0, 0.0, t_end, 0.005, &settings, &mut |_| {});
-    eprintln!("{:?} {:?}", run.outcome, run.info);
-    let y: Vec<f64> = run.trajectory.y.iter().map(|s| s[1]).collect();
-    let half = run.trajectory.y.len() / 2;
-    let mx = |k: usize| {
-        run.trajectory.y[half..]
-            .iter()
-            .map(|s| s[k].abs())
-            .fold(0.0f64, f64::max)
-    };
-    eprintln!(
-        "late maxima: y {:.4e} yaw {:.4e} vy {:.4e} yawrate {:.4e} roll {:.4e}",
-        mx(1),
-        mx(5),
-        mx(7),
-        mx(11),
-        mx(3)
-    );
-    for s in run.trajectory.y.iter().step_by(200) {
-        eprintln!(
-            "y {:.3e} roll {:.3e} ratio {:.4} yaw {:.3e} pitchrate {:.3e} vx {:.3e}",
-            s[1],
-            s[3],
-            s[3] / s[1],
-            s[5],
-            s[10],
-            s[6]
-        );
-    }
-    let t = &run.trajectory.t;
-    // upward zero crossings
-    let mut cross = Vec::new();
-    for k in 1..y.len() {
-        if t[k] > 1.0 && y[k - 1] < 0.0 && y[k] >= 0.0 {
-            cross.push(t[k - 1] + (t[k] - t[k - 1]) * (-y[k - 1]) / (y[k] - y[k - 1]));
-        }
-    }
-    eprintln!("crossings {cross:?}");
-    let period = (cross[cross.len() - 1] - cross[0]) / (cross.len() - 1) as f64;
-    let wl = period * speed;
     let expect = klingel_wavelength(0.46, 0.75, 0.2);
-    eprintln!(
-        "wavelength {wl} expect {expect} crossings {} amp {:?}",
-        cross.len(),
-        y.iter().cloned().fold(0.0f64, |a, b| a.max(b.abs()))
+    let run = integrate(
+        &sys,
+        &y0,
+        0.0,
+        4.0 * expect / speed,
+        0.005,
+        &settings,
+        &mut |_| {},
     );
-    assert!((wl / expect - 1.0).abs() < 0.01);
+    assert!(
+        matches!(run.outcome, raildyn::solver::Outcome::Completed),
+        "{:?}",
+        run.outcome
+    );
+    let wl = wavelength(&run, 1, speed);
+    eprintln!(
+        "Klingel wavelength {wl:.5} m (formula {expect:.5} m), {} steps",
+        run.info.steps
+    );
+    assert!((wl / expect - 1.0).abs() < 0.01, "{wl} vs {expect}");
 }
 
 /// The system of `name` on `track` at constant `speed`, in static equilibrium at t = 0.
@@ -247,10 +210,7 @@ fn wavelength(run: &raildyn::solver::Run, k: usize, speed: f64) -> f64 {
 /// track: a rigid bogie oscillates with the rigid-bogie wavelength within 1 %.
 #[test]
 fn rigid_bogie_has_its_kinematic_wavelength() {
-    let speed: f64 = std::env::var("VB")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(2.0);
+    let speed = 2.0;
     let track = geometry_file::embedded("straight").unwrap();
     let (sys, mut y0) = on_track("rigid_bogie.toml", track, speed);
     let expect = rigid_bogie_wavelength(0.46, 0.75, 0.2, 0.9);
@@ -269,8 +229,6 @@ fn rigid_bogie_has_its_kinematic_wavelength() {
         run.outcome
     );
     let wl = wavelength(&run, 1, speed);
-    let last = run.trajectory.last().unwrap();
-    eprintln!("final: frame x {:.3e} ws1 x {:.3e} ws1 pitch {:.3e} ws2 pitch {:.3e} frame pitch {:.3e} ws1 yaw-frame yaw {:.3e}", last[0], last[6], last[10], last[16], last[4], last[11]-last[5]);
     eprintln!(
         "rigid bogie wavelength {wl:.4} m (formula {expect:.4} m), {} steps",
         run.info.steps
