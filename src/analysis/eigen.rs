@@ -1,0 +1,133 @@
+//! Linear stability: eigenvalues and modes of the system linearised about a steady state
+//! (issue 9 §2). The Jacobian is the central-difference Jacobian of the same right-hand
+//! side the time integration uses (no second model); the regularised friction laws are
+//! smooth, so at rest they linearise to viscous dampers of their initial slope χ.
+//! Eigenvalues and eigenvectors of the general real matrix come from faer.
+
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+use crate::system::{System, Workspace};
+
+/// One eigenvalue with its mode description.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Mode {
+    /// Real part [1/s].
+    pub real: f64,
+    /// Imaginary part [rad/s] (≥ 0: one of each conjugate pair is kept).
+    pub imag: f64,
+    /// Damped frequency |Im λ|/2π [Hz].
+    pub frequency_hz: f64,
+    /// Damping ratio −Re λ/|λ| [-] (1 for a real negative eigenvalue).
+    pub damping_ratio: f64,
+    /// The coordinates that dominate the mode's eigenvector (name, share of the position
+    /// part of |v|², largest first; shares ≥ 5 %).
+    pub dominant: Vec<(String, f64)>,
+}
+
+/// Names of the body coordinates, in state order (`body.x`, `body.y`, … `body.yaw`).
+pub fn coordinate_names(system: &System) -> Vec<String> {
+    const AXES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+    system
+        .bodies
+        .iter()
+        .flat_map(|b| AXES.iter().map(move |a| format!("{}.{a}", b.name)))
+        .collect()
+}
+
+/// Central-difference Jacobian ∂f/∂y at (t, y), steps 1e-7·max(1, |y_j|).
+pub fn linearise(system: &System, t: f64, y: &[f64]) -> DMatrix<f64> {
+    let n = system.n_states();
+    let mut ws = Workspace::new(system);
+    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+    let mut yp = y.to_vec();
+    let mut a = DMatrix::zeros(n, n);
+    for j in 0..n {
+        let h = 1e-7 * y[j].abs().max(1.0);
+        yp[j] = y[j] + h;
+        system.rhs_into(t, &yp, &mut ws, &mut fp);
+        yp[j] = y[j] - h;
+        system.rhs_into(t, &yp, &mut ws, &mut fm);
+        yp[j] = y[j];
+        for i in 0..n {
+            a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    a
+}
+
+/// Why the eigen analysis failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EigenError {
+    /// The Jacobian has non-finite entries (a blown-up element at the steady state).
+    #[error("the linearised system has non-finite entries (check the steady state)")]
+    NonFinite,
+    /// The eigen solver did not converge.
+    #[error("the eigenvalue solver did not converge")]
+    NoConvergence,
+}
+
+/// Eigenvalues and modes of `a` (states ordered as `system`), the conjugate pair with
+/// Im λ ≥ 0 kept once, sorted by decreasing real part (least damped first).
+pub fn modes(system: &System, a: &DMatrix<f64>) -> Result<Vec<Mode>, EigenError> {
+    let n = a.nrows();
+    if a.iter().any(|v| !v.is_finite()) {
+        return Err(EigenError::NonFinite);
+    }
+    let m = faer::Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
+    let evd = m.eigen().map_err(|_| EigenError::NoConvergence)?;
+    let (s, u) = (evd.S(), evd.U());
+    let names = coordinate_names(system);
+    let nq = names.len().min(n);
+    let mut out = Vec::new();
+    for k in 0..n {
+        let l = s.column_vector()[k];
+        if !(l.re.is_finite() && l.im.is_finite()) {
+            return Err(EigenError::NoConvergence);
+        }
+        if l.im < 0.0 {
+            continue;
+        }
+        let mut shares: Vec<(String, f64)> = (0..nq)
+            .map(|i| {
+                let v = u[(i, k)];
+                (names[i].clone(), v.re * v.re + v.im * v.im)
+            })
+            .collect();
+        let total: f64 = shares.iter().map(|s| s.1).sum();
+        if total > 0.0 {
+            for s in &mut shares {
+                s.1 /= total;
+            }
+        }
+        shares.retain(|s| s.1 >= 0.05);
+        shares.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let mag = l.re.hypot(l.im);
+        out.push(Mode {
+            real: l.re,
+            imag: l.im,
+            frequency_hz: l.im / (2.0 * std::f64::consts::PI),
+            damping_ratio: if mag > 0.0 { -l.re / mag } else { 0.0 },
+            dominant: shares,
+        });
+    }
+    out.sort_by(|a, b| b.real.total_cmp(&a.real));
+    Ok(out)
+}
+
+/// True for an oscillatory mode (Im λ > `min_imag`) dominated by the lateral or yaw
+/// motion of a body whose name contains `wheelset` (a hunting mode).
+pub fn is_hunting(mode: &Mode, min_imag: f64) -> bool {
+    mode.imag > min_imag
+        && mode.dominant.first().is_some_and(|(name, _)| {
+            name.contains("wheelset") && (name.ends_with(".y") || name.ends_with(".yaw"))
+        })
+}
+
+/// The least-damped hunting mode (largest real part), if any.
+pub fn least_damped_hunting(modes: &[Mode]) -> Option<&Mode> {
+    modes
+        .iter()
+        .filter(|m| is_hunting(m, 0.1))
+        .max_by(|a, b| a.real.total_cmp(&b.real))
+}

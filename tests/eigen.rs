@@ -1,0 +1,69 @@
+//! Eigenvalue analysis on track (issue 9 §2) against the closed form of the 2-DOF
+//! sprung wheelset (Routh–Hurwitz, docs/wheel-rail.md §3).
+
+use std::sync::Arc;
+
+use raildyn::analysis::eigen::{least_damped_hunting, linearise, modes};
+use raildyn::solver::{solve_static, StaticSettings};
+use raildyn::track::closed_forms::{critical_speed_2dof, SprungWheelset};
+use raildyn::track::frame::SpeedProfile;
+use raildyn::track::geometry_file;
+use raildyn::track::run::TrackRun;
+
+/// Real part of the least-damped hunting mode of the sprung wheelset at `speed`.
+fn hunting_real_part(speed: f64) -> (f64, f64) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/running/sprung_wheelset.toml");
+    let mut sys = raildyn::model::load(&path)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .system;
+    let track = geometry_file::embedded("straight").unwrap();
+    sys.track = Some(Arc::new(TrackRun::new(
+        track,
+        0.0,
+        SpeedProfile::Constant { speed },
+    )));
+    let (y0, _) =
+        solve_static(&sys, &sys.initial_state(), 0.0, &StaticSettings::default()).unwrap();
+    let a = linearise(&sys, 0.0, &y0);
+    let m = modes(&sys, &a).unwrap();
+    let h = least_damped_hunting(&m).expect("a hunting mode");
+    (h.real, h.frequency_hz)
+}
+
+/// Catches a linearisation that is not the time integration's right-hand side, or modes
+/// misidentified: the speed where the hunting mode's real part crosses zero equals the
+/// Routh–Hurwitz critical speed within 0.1 %, and its frequency the closed form's.
+#[test]
+fn eigen_critical_speed_matches_routh_hurwitz() {
+    let w = SprungWheelset {
+        mass: 1225.0,
+        yaw_inertia: 750.0,
+        lateral_stiffness: 1.0e6,
+        yaw_stiffness: 1.0e6,
+        r0: 0.46,
+        e: 0.75,
+        conicity: 0.2,
+        f11: 6.0e6,
+        f22: 6.0e6,
+    };
+    let vc = critical_speed_2dof(&w);
+    let (mut lo, mut hi) = (0.8 * vc, 1.2 * vc);
+    assert!(hunting_real_part(lo).0 < 0.0 && hunting_real_part(hi).0 > 0.0);
+    while hi - lo > 1e-4 * vc {
+        let mid = 0.5 * (lo + hi);
+        if hunting_real_part(mid).0 < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let v_eig = 0.5 * (lo + hi);
+    let (_, f) = hunting_real_part(v_eig);
+    // closed-form frequency at V_c: ω² = a1/a3 of the characteristic polynomial
+    let p = w.characteristic_polynomial(vc);
+    let f_cf = (p[3] / p[1]).sqrt() / (2.0 * std::f64::consts::PI);
+    eprintln!("eigen V_c = {v_eig:.4} m/s (Routh–Hurwitz {vc:.4}); f = {f:.4} Hz (closed form {f_cf:.4} Hz)");
+    assert!((v_eig / vc - 1.0).abs() < 1e-3, "{v_eig} vs {vc}");
+    assert!((f / f_cf - 1.0).abs() < 1e-2, "{f} vs {f_cf}");
+}
