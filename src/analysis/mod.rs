@@ -4,4 +4,5 @@ pub mod axlebox;
 pub mod eigen;
 pub mod post;
 pub mod slant;
+pub mod stability;
 pub mod statics;
