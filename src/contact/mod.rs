@@ -19,6 +19,7 @@ pub mod geometry_table;
 pub mod geometry_table_2d;
 pub mod hertz;
 pub mod kalker;
+pub mod patch_table;
 pub mod profile;
 pub mod profile_io;
 pub mod rail_60e1;
