@@ -410,10 +410,10 @@ impl ProfileContactTable {
     /// The pair is solved with [`GeometryOptions::default`] (its own options are not
     /// readable; use [`Self::build_with_options`] for others): a second patch is reported
     /// while its rigid gap is below `secondary_max_gap` = 1 mm. That limit must stay
-    /// comfortably above the largest elastic approach of a patch (≈ 0.1 mm at 100 kN on
-    /// S1002/UIC60, see `docs/patch-contact.md`), so that a patch appears or disappears only
-    /// where its load is already zero; the lookup fades a patch's gap toward this limit
-    /// across an interval where the patch is present at one end only.
+    /// comfortably above the largest elastic approach of a patch (0.062 mm at 100 kN on the
+    /// centred S1002/UIC60 tread, see `docs/patch-contact.md`), so that a patch appears or
+    /// disappears only where its load is already zero; the lookup fades a patch's gap
+    /// toward this limit across an interval where the patch is present at one end only.
     pub fn build(pair: &WheelRailPair, y_max: f64, dy: f64) -> Result<Self, GeometryError> {
         Self::build_with_options(pair, GeometryOptions::default(), y_max, dy)
     }
