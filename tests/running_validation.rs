@@ -3,7 +3,8 @@
 
 use std::sync::Arc;
 
-use raildyn::solver::{integrate, solve_static, OdeSettings, StaticSettings};
+use raildyn::analysis::track_statics::equilibrium_on_track;
+use raildyn::solver::{integrate, OdeSettings, StaticSettings};
 use raildyn::system::System;
 use raildyn::track::closed_forms::{
     critical_speed_2dof, klingel_wavelength, pure_rolling_offset, rigid_bogie_wavelength,
@@ -67,8 +68,8 @@ fn on_track(
         0.0,
         SpeedProfile::Constant { speed },
     )));
-    let (y0, _) = solve_static(&sys, &sys.initial_state(), 0.0, &StaticSettings::default())
-        .unwrap_or_else(|e| panic!("{e}"));
+    let (y0, _) =
+        equilibrium_on_track(&sys, &StaticSettings::default()).unwrap_or_else(|e| panic!("{e}"));
     (sys, y0)
 }
 
@@ -234,4 +235,59 @@ fn rigid_bogie_has_its_kinematic_wavelength() {
         run.info.steps
     );
     assert!((wl / expect - 1.0).abs() < 0.01, "{wl} vs {expect}");
+}
+
+/// Catches a profile level that crawls through contact jumps or loses load: a wheelset
+/// on springs with S1002/UIC60 contact, released at 6 mm, oscillates across the tread and
+/// flange-root jumps; the run completes in a bounded number of steps and the wheel loads
+/// always sum to the axle load.
+#[test]
+fn profile_contact_crosses_the_jumps() {
+    let speed = 20.0;
+    let track = geometry_file::embedded("straight").unwrap();
+    let (sys, mut y0) = on_track("profile_wheelset.toml", track, speed);
+    let mut ws = raildyn::system::Workspace::new(&sys);
+    let mut dy = vec![0.0; sys.n_states()];
+    let e = sys.element_id("contact").unwrap();
+    sys.rhs_into(0.0, &y0, &mut ws, &mut dy);
+    let q0 = sys.signal_by_name(&ws, e, "q_left").unwrap()
+        + sys.signal_by_name(&ws, e, "q_right").unwrap();
+    let weight = 1225.0 * raildyn::system::STANDARD_GRAVITY;
+    // at speed, before the spin perturbation has settled, the creep forces' vertical
+    // components (contact angle) add a few newtons to Q
+    assert!(
+        (q0 / weight - 1.0).abs() < 1e-3,
+        "static ΣQ {q0} vs weight {weight}"
+    );
+    y0[1] += 6e-3;
+    let settings = OdeSettings {
+        rtol: 1e-5,
+        ..OdeSettings::default()
+    };
+    let run = integrate(&sys, &y0, 0.0, 1.0, 0.002, &settings, &mut |_| {});
+    assert!(
+        matches!(run.outcome, raildyn::solver::Outcome::Completed),
+        "{:?}",
+        run.outcome
+    );
+    let (mut two_point, mut ymax, mut ymin) = (0usize, f64::MIN, f64::MAX);
+    for (t, s) in run.trajectory.t.iter().zip(&run.trajectory.y) {
+        sys.rhs_into(*t, s, &mut ws, &mut dy);
+        let n = sys.signal_by_name(&ws, e, "patches_left").unwrap()
+            + sys.signal_by_name(&ws, e, "patches_right").unwrap();
+        two_point += usize::from(n > 2.5);
+        ymax = ymax.max(s[1]);
+        ymin = ymin.min(s[1]);
+    }
+    eprintln!(
+        "profile run: {} steps, {} Jacobians, y in [{:.2}, {:.2}] mm, {two_point} samples with two patches on a wheel",
+        run.info.steps, run.info.jacobian_setups, ymin * 1e3, ymax * 1e3
+    );
+    assert!(ymin < -1e-3 && ymax > 5e-3, "the run must cross the jumps");
+    assert!(two_point > 0, "two-point contact must occur");
+    assert!(
+        run.info.steps < 20_000,
+        "crawled: {} steps for 1 s",
+        run.info.steps
+    );
 }

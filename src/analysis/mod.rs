@@ -6,3 +6,4 @@ pub mod post;
 pub mod slant;
 pub mod stability;
 pub mod statics;
+pub mod track_statics;

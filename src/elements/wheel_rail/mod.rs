@@ -19,13 +19,17 @@
 //! difference enter exactly.
 
 mod kinematics;
+pub mod profile;
 mod spec;
 
 pub use kinematics::{ContactAxes, WheelsetPose};
 pub use spec::{WheelRailSpec, WheelRailType};
 
+use std::sync::Arc;
+
 use super::{ElementInput, ElementOutput, ElementSinks, ForceElement};
 use crate::contact::hertz::HertzShape;
+use crate::contact::patch_table::{PatchSet, ProfileContactTable, MAX_PATCHES, MIN_CURVATURE_SUM};
 use crate::contact::tangential::{
     ContactEllipse, CreepForces, Creepages, Material, TangentialModel,
 };
@@ -45,11 +49,23 @@ pub struct ConicalGeometry {
     pub roll_coefficient: f64,
 }
 
+/// A tabulated profile pair shared by the wheelsets that use it (compared by identity).
+#[derive(Debug, Clone)]
+pub struct SharedTable(pub Arc<ProfileContactTable>);
+
+impl PartialEq for SharedTable {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
 /// Contact geometry of a level.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Geometry {
     /// Linear or equivalent-conicity geometry.
     Conical(ConicalGeometry),
+    /// Tabulated profiles with elastic multi-patch contact.
+    Profile(SharedTable),
 }
 
 /// Normal contact law.
@@ -104,6 +120,10 @@ pub struct FlangeStop {
 pub struct WheelRail {
     /// Nominal rolling radius r₀ [m].
     pub rolling_radius: f64,
+    /// Rolling radius of the centred wheelset, the reference of the nominal spin
+    /// Ω₀ = V/r_c (r₀ for the conical levels; the profile table's centred radius, so that
+    /// a centred wheelset rolls without creep).
+    pub spin_radius: f64,
     /// Half the distance between the nominal contact points b [m].
     pub half_spacing: f64,
     /// Geometry.
@@ -165,6 +185,9 @@ struct Patch {
     penetration: f64,
     /// Hertz shape of this patch.
     shape: HertzShape,
+    /// Material-free Hertz coefficient c (N = E*·c·δ^{3/2}) of a profile patch; `None`:
+    /// the element's normal law.
+    hertz_coefficient: Option<f64>,
 }
 
 /// Loads of one wheel, local track axes (on the wheel).
@@ -209,17 +232,26 @@ impl WheelRail {
             return;
         }
         let approach_rate = -slip.dot(&axes.n);
-        let (elastic, damping, energy) = match self.normal {
-            NormalLaw::Linear { stiffness, damping } => (
-                stiffness * approach,
-                damping,
-                0.5 * stiffness * approach * approach,
-            ),
-            NormalLaw::Hertz { damping } => {
-                let d1 = self.hertz_unit_approach(&p.shape);
-                let n = (approach / d1).powf(1.5);
+        let (elastic, damping, energy) = match (p.hertz_coefficient, self.normal) {
+            (Some(c), law) => {
+                let damping = match law {
+                    NormalLaw::Linear { damping, .. } | NormalLaw::Hertz { damping } => damping,
+                };
+                let n = self.material.contact_modulus() * c * approach * approach.sqrt();
                 (n, damping, 0.4 * n * approach)
             }
+            (None, law) => match law {
+                NormalLaw::Linear { stiffness, damping } => (
+                    stiffness * approach,
+                    damping,
+                    0.5 * stiffness * approach * approach,
+                ),
+                NormalLaw::Hertz { damping } => {
+                    let d1 = self.hertz_unit_approach(&p.shape);
+                    let n = (approach / d1).powf(1.5);
+                    (n, damping, 0.4 * n * approach)
+                }
+            },
         };
         let n = (elastic + damping * approach_rate).max(0.0);
         if n <= 0.0 {
@@ -289,6 +321,7 @@ impl WheelRail {
                         angle,
                         penetration: rail.vertical - height.z,
                         shape: self.shape,
+                        hertz_coefficient: None,
                     };
                     let rate = Vec3::new(0.0, rail.lateral_rate, rail.vertical_rate);
                     let w = &mut out[k];
@@ -311,6 +344,44 @@ impl WheelRail {
                     }
                     if d > self.derailment_shift {
                         derailed = true;
+                    }
+                }
+            }
+            Geometry::Profile(table) => {
+                let level = 0.5 * (rails[0].vertical + rails[1].vertical);
+                let alignment = 0.5 * (rails[0].lateral + rails[1].lateral);
+                let cross = (rails[0].vertical - rails[1].vertical) / (2.0 * self.half_spacing);
+                let y = pose.centre.y - alignment;
+                match table.0.lookup(y) {
+                    None => derailed = true,
+                    Some(t) => {
+                        // heights relative to the nominal axle height r₀ (the vehicle's design: axles at r₀
+                        // above the rail), not to the table's absolute centre height
+                        let dz = pose.centre.z - level - (self.rolling_radius + t.rise);
+                        let droll = pose.roll - cross - t.roll;
+                        for (k, sign) in [1.0f64, -1.0].into_iter().enumerate() {
+                            let set: &PatchSet = if k == 0 { &t.left } else { &t.right };
+                            let rail = &rails[k];
+                            let rate = Vec3::new(0.0, rail.lateral_rate, rail.vertical_rate);
+                            for pp in set.patches.iter().take(set.count.min(MAX_PATCHES)) {
+                                let Ok(shape) = HertzShape::new(
+                                    pp.a_sum.max(MIN_CURVATURE_SUM),
+                                    pp.b_sum.max(MIN_CURVATURE_SUM),
+                                ) else {
+                                    continue;
+                                };
+                                let arm = pp.lateral;
+                                let point = pose.centre + axle * arm + down * pp.rolling_radius;
+                                let patch = Patch {
+                                    point,
+                                    angle: pp.contact_angle,
+                                    penetration: -dz - droll * pp.lateral - pp.gap,
+                                    shape,
+                                    hertz_coefficient: Some(pp.hertz_coefficient),
+                                };
+                                self.patch_loads(pose, sign, &patch, &rate, &mut out[k]);
+                            }
+                        }
                     }
                 }
             }
@@ -347,7 +418,7 @@ impl ForceElement for WheelRail {
             &m.axes,
             &m.velocity,
             &m.omega,
-            self.rolling_radius,
+            self.spin_radius,
         );
         let rails = view.run.rails(pose.s, pose.speed);
         let (wheels, derailed) = self.wheel_loads(&pose, &rails);
@@ -356,8 +427,8 @@ impl ForceElement for WheelRail {
         if self.spin_inertia > 0.0 {
             // Gyroscopic couple and spin-up of the nominal spin Ω₀ = V/r₀ (docs/wheel-rail.md §5).
             let axle = pose.axle();
-            let spin = pose.speed / self.rolling_radius;
-            let spin_rate = pose.acceleration / self.rolling_radius;
+            let spin = pose.speed / self.spin_radius;
+            let spin_rate = pose.acceleration / self.spin_radius;
             moment -= self.spin_inertia * (spin * pose.omega_body.cross(&axle) + spin_rate * axle);
         }
         let to_vehicle = pose.local.rotation;
@@ -404,5 +475,18 @@ impl ForceElement for WheelRail {
 
     fn signal_names(&self) -> &'static [&'static str] {
         SIGNALS
+    }
+}
+
+/// Lower every body that carries a wheel–rail element by `depth` [m] into elastic contact
+/// (with the body above it kept in place), so that a static solve starts with contact
+/// stiffness: a Hertz contact exactly at zero approach has none (dN/dδ ∝ √δ).
+pub fn seat_on_rails(system: &crate::system::System, y: &mut [f64], depth: f64) {
+    for e in &system.elements {
+        if let super::Element::WheelRail(_) = e.element {
+            if let Some(b) = system.markers[e.i.0].body {
+                y[system.q_index(b) + 2] -= depth;
+            }
+        }
     }
 }

@@ -1,6 +1,9 @@
 //! `[[wheel_rail]]`: schema, validation and build of the wheel–rail contact element.
 
-use super::{ConicalGeometry, CreepLaw, FlangeStop, Geometry, NormalLaw, WheelRail, SIGNALS};
+use super::profile::{table, ProfileSpec};
+use super::{
+    ConicalGeometry, CreepLaw, FlangeStop, Geometry, NormalLaw, SharedTable, WheelRail, SIGNALS,
+};
 use crate::contact::fastsim::{FastsimGrid, TractionBound};
 use crate::contact::hertz::HertzShape;
 use crate::contact::saturation::PolachParams;
@@ -65,6 +68,20 @@ crate::element_spec!(
         /// Largest lateral shift of a wheel toward its rail before the run stops [m]
         /// (conical levels; default 0.03).
         derailment_shift: f64,
+        /// Wheel profile of the profile level: `S1002` (built-in, default) or a file.
+        wheel_profile: String,
+        /// Rail profile of the profile level: `UIC60` (built-in 60E1, default) or a file.
+        rail_profile: String,
+        /// Rail inclination of the profile level (default `1:40`).
+        rail_inclination: String,
+        /// Track gauge of the profile level [m] (default 1.435).
+        gauge: f64,
+        /// Flange-back distance of the profile level [m] (default 1.360).
+        flange_back_distance: f64,
+        /// Half range of the profile table [m] (default 0.015; past it the run stops).
+        table_range: f64,
+        /// Step of the profile table [m] (default 5e-5).
+        table_step: f64,
         /// Spin inertia for the gyroscopic couple [kg·m²] (default 0; runs fill it from the body).
         spin_inertia: f64,
     }
@@ -174,8 +191,45 @@ impl ElementSpec for WheelRailSpec {
                 )
             }
             "profile" => {
-                cx.err("level", "the profile level is built by the run from its profile pair (scenario `contact.level = \"profile\"`)");
-                return None;
+                let spec = ProfileSpec {
+                    wheel: p.wheel_profile.clone().unwrap_or_else(|| "S1002".into()),
+                    rail: p.rail_profile.clone().unwrap_or_else(|| "UIC60".into()),
+                    inclination: p.rail_inclination.clone().unwrap_or_else(|| "1:40".into()),
+                    gauge: cx.or("gauge", p.gauge, 1.435, Quantity::Clearance),
+                    flange_back: cx.or(
+                        "flange_back_distance",
+                        p.flange_back_distance,
+                        1.360,
+                        Quantity::Clearance,
+                    ),
+                    radius: r0,
+                    y_max: cx.or("table_range", p.table_range, 0.015, Quantity::Clearance),
+                    step: cx.or("table_step", p.table_step, 5e-5, Quantity::Clearance),
+                };
+                if !(0.002..=0.05).contains(&spec.y_max) {
+                    cx.err(
+                        "table_range",
+                        format!("must be in 0.002 … 0.05 m, got {}", spec.y_max),
+                    );
+                    return None;
+                }
+                if !(1e-5..=1e-3).contains(&spec.step) {
+                    cx.err(
+                        "table_step",
+                        format!("must be in 1e-5 … 1e-3 m, got {}", spec.step),
+                    );
+                    return None;
+                }
+                match table(cx.file, &spec) {
+                    Ok(t) => (Geometry::Profile(SharedTable(t)), "fastsim", None),
+                    Err(e) => {
+                        cx.err(
+                            "wheel_profile",
+                            format!("the profile pair cannot be tabulated: {e}"),
+                        );
+                        return None;
+                    }
+                }
             }
             other => {
                 cx.err(
@@ -261,8 +315,23 @@ impl ElementSpec for WheelRailSpec {
             },
             None => NormalLaw::Hertz { damping },
         };
+        let spin_radius = match &geometry {
+            Geometry::Conical(_) => r0,
+            Geometry::Profile(t) => {
+                t.0.lookup(0.0)
+                    .and_then(|c| {
+                        let (l, r) = (
+                            c.left.primary()?.rolling_radius,
+                            c.right.primary()?.rolling_radius,
+                        );
+                        Some(0.5 * (l + r))
+                    })
+                    .unwrap_or(r0)
+            }
+        };
         Some(crate::elements::Element::WheelRail(WheelRail {
             rolling_radius: r0,
+            spin_radius,
             half_spacing: b,
             geometry,
             normal,

@@ -1,0 +1,42 @@
+//! Quasi-static equilibrium of a vehicle on track at its start position.
+//!
+//! The static solver sets every velocity to zero, but a wheelset at speed has a spin: its
+//! creep forces at rest relative to the track frame are not zero unless the nominal spin
+//! matches the loaded rolling radius exactly (on profiles the load-weighted radius of two
+//! patches differs from any fixed reference by a few hundredths of a millimetre, which is
+//! 1e-4 creepage and kilonewtons of longitudinal force), and the spin perturbation that
+//! balances them is a velocity, which a static solve cannot adjust. So the equilibrium is
+//! found with the track frame at rest (V = 0: no creepage, only gravity, the field and the
+//! normal contact), the vehicle seated into elastic contact first; the spin perturbation
+//! settles in the first milliseconds of the run (its time constant is J_yy·V/(2f₁₁r₀²)).
+
+use std::sync::Arc;
+
+use crate::elements::wheel_rail::seat_on_rails;
+use crate::solver::{solve_static, SolveError, StaticInfo, StaticSettings};
+use crate::system::System;
+use crate::track::frame::SpeedProfile;
+
+/// Depth the wheelsets are pressed into the rails before the solve [m] (50 µm, about the
+/// Hertz approach under a 50 kN wheel load).
+pub const SEAT_DEPTH: f64 = 5e-5;
+
+/// Static equilibrium of `system` (on track or not) at t = 0 from its design state.
+pub fn equilibrium_on_track(
+    system: &System,
+    settings: &StaticSettings,
+) -> Result<(Vec<f64>, StaticInfo), SolveError> {
+    let mut guess = system.initial_state();
+    seat_on_rails(system, &mut guess, SEAT_DEPTH);
+    let at_rest = match &system.track {
+        Some(run) => {
+            let mut s = system.clone();
+            let mut r = (**run).clone();
+            r.speed = SpeedProfile::Constant { speed: 0.0 };
+            s.track = Some(Arc::new(r));
+            s
+        }
+        None => system.clone(),
+    };
+    solve_static(&at_rest, &guess, 0.0, settings)
+}

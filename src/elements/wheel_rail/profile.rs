@@ -1,0 +1,99 @@
+//! The profile level's geometry: a wheel and rail profile pair on a track set-up,
+//! tabulated once per distinct pair ([`ProfileContactTable`]) and shared by every
+//! wheelset using it (a process-wide cache, so a wagon's four wheelsets build one table).
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, OnceLock};
+
+use crate::contact::geometry::WheelRailPair;
+use crate::contact::patch_table::ProfileContactTable;
+use crate::contact::profile::{Profile, ProfileKind, Smoothing};
+use crate::contact::profile_io::load_profile;
+use crate::contact::rail_60e1::rail_60e1;
+use crate::contact::s1002::s1002;
+use crate::contact::track_setup::{RailInclination, TrackSetup};
+
+/// What identifies a profile table (the cache key).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProfileSpec {
+    /// Wheel profile: `S1002` (built-in) or a file.
+    pub wheel: String,
+    /// Rail profile: `UIC60` / `60E1` (built-in) or a file.
+    pub rail: String,
+    /// Rail inclination as written (`1:40`, `none`, …).
+    pub inclination: String,
+    /// Gauge [m].
+    pub gauge: f64,
+    /// Flange-back distance [m].
+    pub flange_back: f64,
+    /// Nominal rolling radius [m].
+    pub radius: f64,
+    /// Table half range [m].
+    pub y_max: f64,
+    /// Table step [m].
+    pub step: f64,
+}
+
+/// Resolve a profile file named in `file` relative to that file's directory.
+pub fn resolve(file: &str, name: &str) -> PathBuf {
+    let p = Path::new(name);
+    if p.is_absolute() {
+        return p.to_path_buf();
+    }
+    match Path::new(file).parent() {
+        Some(dir) if !file.starts_with('<') => dir.join(p),
+        _ => p.to_path_buf(),
+    }
+}
+
+fn profile(file: &str, name: &str, kind: ProfileKind) -> Result<Profile, String> {
+    let builtin = match kind {
+        ProfileKind::Wheel => name.eq_ignore_ascii_case("s1002").then(s1002),
+        ProfileKind::Rail => (name.eq_ignore_ascii_case("uic60")
+            || name.eq_ignore_ascii_case("60e1"))
+        .then(rail_60e1),
+    };
+    match builtin {
+        Some(p) => Ok(p),
+        None => load_profile(&resolve(file, name), kind, Smoothing::default())
+            .map_err(|e| e.to_string()),
+    }
+}
+
+/// The table for `spec` (built on first use, then shared); the error says why it failed.
+pub fn table(file: &str, spec: &ProfileSpec) -> Result<Arc<ProfileContactTable>, String> {
+    static CACHE: OnceLock<Mutex<Vec<(String, ProfileSpec, Arc<ProfileContactTable>)>>> =
+        OnceLock::new();
+    let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
+    let dir = Path::new(file)
+        .parent()
+        .map(|d| d.display().to_string())
+        .unwrap_or_default();
+    if let Ok(c) = cache.lock() {
+        if let Some((_, _, t)) = c.iter().find(|(d, s, _)| *d == dir && s == spec) {
+            return Ok(t.clone());
+        }
+    }
+    let wheel = profile(file, &spec.wheel, ProfileKind::Wheel)?;
+    let rail = profile(file, &spec.rail, ProfileKind::Rail)?;
+    let inclination = RailInclination::parse(&spec.inclination)?;
+    let setup = TrackSetup {
+        gauge: spec.gauge,
+        inclination,
+        flange_back_distance: spec.flange_back,
+        wheel_radius_left: spec.radius,
+        wheel_radius_right: spec.radius,
+        ..TrackSetup::default()
+    };
+    let pair = WheelRailPair::symmetric(&wheel, &rail, setup).map_err(|e| e.to_string())?;
+    let t = Arc::new(
+        ProfileContactTable::build(&pair, spec.y_max, spec.step).map_err(|e| e.to_string())?,
+    );
+    if let Ok(mut c) = cache.lock() {
+        if c.len() >= 16 {
+            c.remove(0);
+        }
+        c.push((dir, spec.clone(), t.clone()));
+    }
+    Ok(t)
+}
