@@ -291,3 +291,59 @@ fn profile_contact_crosses_the_jumps() {
         run.info.steps
     );
 }
+
+/// Catches a search or decay criterion that misjudges stability: the bracket-and-bisect
+/// search over transient runs of the 2-DOF wheelset (decay criterion of
+/// `analysis::stability`) finds the Routh–Hurwitz critical speed within 1 %, and the
+/// hunting frequency near it.
+#[test]
+fn critical_speed_search_finds_the_2dof_value() {
+    use raildyn::analysis::stability::{decay_measure, search_critical_speed, DecayCriterion};
+    let w = SprungWheelset {
+        mass: 1225.0,
+        yaw_inertia: 750.0,
+        lateral_stiffness: 1.0e6,
+        yaw_stiffness: 1.0e6,
+        r0: 0.46,
+        e: 0.75,
+        conicity: 0.2,
+        f11: 6.0e6,
+        f22: 6.0e6,
+    };
+    let vc = critical_speed_2dof(&w);
+    let track = geometry_file::embedded("straight").unwrap();
+    let run_at = |v: f64| {
+        let (sys, mut y0) = on_track("sprung_wheelset.toml", track.clone(), v);
+        y0[1] += 1e-3;
+        let settings = OdeSettings {
+            rtol: 1e-7,
+            ..OdeSettings::default()
+        };
+        let run = integrate(&sys, &y0, 0.0, 4.0, 0.002, &settings, &mut |_| {});
+        let t = &run.trajectory.t;
+        let s: Vec<f64> = t.iter().map(|t| v * t).collect();
+        let y: Vec<f64> = run.trajectory.y.iter().map(|q| q[1]).collect();
+        Ok(decay_measure(t, &s, &y, 0.0, &DecayCriterion::default()))
+    };
+    let found = search_critical_speed(run_at, 30.0, 10.0, (5.0, 100.0), 0.25).unwrap();
+    let runs = found.runs.len();
+    eprintln!(
+        "search: V_c = {:.3} m/s in {runs} runs (Routh–Hurwitz {vc:.3}); bracket {:?}",
+        found.critical_speed, found.bracket
+    );
+    assert!((found.critical_speed / vc - 1.0).abs() < 0.01);
+    let (_, above) = found
+        .runs
+        .iter()
+        .find(|(v, _)| *v == found.bracket.1)
+        .unwrap();
+    let f_cf = {
+        let p = w.characteristic_polynomial(vc);
+        (p[3] / p[1]).sqrt() / (2.0 * std::f64::consts::PI)
+    };
+    assert!(
+        (above.frequency_hz / f_cf - 1.0).abs() < 0.02,
+        "{} vs {f_cf}",
+        above.frequency_hz
+    );
+}
