@@ -60,10 +60,12 @@ fn profile(file: &str, name: &str, kind: ProfileKind) -> Result<Profile, String>
     }
 }
 
+/// Cached tables: (directory the profile paths are relative to, spec, table).
+type TableCache = Mutex<Vec<(String, ProfileSpec, Arc<ProfileContactTable>)>>;
+
 /// The table for `spec` (built on first use, then shared); the error says why it failed.
 pub fn table(file: &str, spec: &ProfileSpec) -> Result<Arc<ProfileContactTable>, String> {
-    static CACHE: OnceLock<Mutex<Vec<(String, ProfileSpec, Arc<ProfileContactTable>)>>> =
-        OnceLock::new();
+    static CACHE: OnceLock<TableCache> = OnceLock::new();
     let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
     let dir = Path::new(file)
         .parent()
