@@ -347,3 +347,27 @@ fn critical_speed_search_finds_the_2dof_value() {
         above.frequency_hz
     );
 }
+
+/// Catches a wrong rms window or weighting: the sliding rms of a sine over whole
+/// wavelengths is A/√2, and a burst raises it only where the window covers it.
+#[test]
+fn sliding_rms_of_known_signals() {
+    use raildyn::analysis::stability::{prudhomme_limit, sliding_rms_max};
+    let s: Vec<f64> = (0..20_001).map(|k| k as f64 * 0.05).collect();
+    let a = 12e3;
+    let v: Vec<f64> = s
+        .iter()
+        .map(|x| a * (2.0 * std::f64::consts::PI * x / 20.0).sin())
+        .collect();
+    let r = sliding_rms_max(&s, &v, 100.0);
+    assert!((r / (a / 2f64.sqrt()) - 1.0).abs() < 1e-3, "{r}");
+    let burst: Vec<f64> = s
+        .iter()
+        .map(|x| if (400.0..450.0).contains(x) { a } else { 0.0 })
+        .collect();
+    let r = sliding_rms_max(&s, &burst, 100.0);
+    assert!((r / (a * 0.5f64.sqrt()) - 1.0).abs() < 1e-3, "{r}");
+    assert!(sliding_rms_max(&s[..100], &v[..100], 100.0).is_nan());
+    // 22.5 t axle: 0.85·(10 + 220.65/3) kN
+    assert!((prudhomme_limit(220_650.0, 0.85) - 0.85 * (10e3 + 73_550.0)).abs() < 1e-6);
+}

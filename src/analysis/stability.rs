@@ -255,3 +255,37 @@ pub fn search_critical_speed(
         runs: cache.into_values().collect(),
     })
 }
+
+/// Prud'homme limit of the track-shifting force ΣY for static axle load `axle_load` [N]:
+/// α·(10 kN + P/3) with α = 0.85 for freight wagons (EN 14363) [N].
+pub fn prudhomme_limit(axle_load: f64, alpha: f64) -> f64 {
+    alpha * (10e3 + axle_load / 3.0)
+}
+
+/// EN 14363 stability quantity: the largest sliding rms of ΣY(s) over windows of
+/// `window` metres (100 m in the standard), for samples at distances `s` [N]. Samples are
+/// weighted by their distance step (trapezoidal), so uneven sampling is allowed; NaN when
+/// the run is shorter than one window.
+pub fn sliding_rms_max(s: &[f64], v: &[f64], window: f64) -> f64 {
+    let n = s.len().min(v.len());
+    if n < 2 || s[n - 1] - s[0] < window {
+        return f64::NAN;
+    }
+    // cumulative ∫v² ds by the trapezoidal rule
+    let mut cum = vec![0.0; n];
+    for k in 1..n {
+        cum[k] = cum[k - 1] + 0.5 * (v[k] * v[k] + v[k - 1] * v[k - 1]) * (s[k] - s[k - 1]);
+    }
+    let mut best = 0.0f64;
+    let mut a = 0usize;
+    for b in 1..n {
+        while a + 1 < b && s[b] - s[a + 1] >= window {
+            a += 1;
+        }
+        let len = s[b] - s[a];
+        if len >= window {
+            best = best.max(((cum[b] - cum[a]) / len).sqrt());
+        }
+    }
+    best
+}
