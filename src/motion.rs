@@ -40,6 +40,25 @@ pub enum TimeFunction {
         /// Duration of each velocity blend [s] (shortened if the stroke is too short).
         blend: f64,
     },
+    /// 0 outside [start, start + duration], a half-sine pulse of height `peak` inside:
+    /// peak·sin(π(t − start)/duration) (an impulse load; area 2·peak·duration/π).
+    HalfSine {
+        /// Pulse start [s].
+        start: f64,
+        /// Pulse duration [s] (> 0).
+        duration: f64,
+        /// Peak value.
+        peak: f64,
+    },
+    /// `value` on [start, start + duration), 0 outside (a rectangular pulse).
+    Pulse {
+        /// Pulse start [s].
+        start: f64,
+        /// Pulse duration [s] (> 0).
+        duration: f64,
+        /// Value during the pulse.
+        value: f64,
+    },
     /// Piecewise-linear through (t, value) points, constant outside.
     Table {
         /// Points sorted by time.
@@ -81,6 +100,22 @@ impl TimeFunction {
                 target,
                 blend,
             } => smooth_ramp(*start, *rate, *target, *blend, t).0,
+            TimeFunction::HalfSine {
+                start,
+                duration,
+                peak,
+            } => half_sine(*start, *duration, *peak, t).0,
+            TimeFunction::Pulse {
+                start,
+                duration,
+                value,
+            } => {
+                if t >= *start && t < start + duration {
+                    *value
+                } else {
+                    0.0
+                }
+            }
             TimeFunction::Table { points } => table_value(points, t).0,
         }
     }
@@ -88,7 +123,14 @@ impl TimeFunction {
     /// Rate of change at time `t` (right derivative at kinks).
     pub fn rate(&self, t: f64) -> f64 {
         match self {
-            TimeFunction::Constant { .. } | TimeFunction::Step { .. } => 0.0,
+            TimeFunction::Constant { .. }
+            | TimeFunction::Step { .. }
+            | TimeFunction::Pulse { .. } => 0.0,
+            TimeFunction::HalfSine {
+                start,
+                duration,
+                peak,
+            } => half_sine(*start, *duration, *peak, t).1,
             TimeFunction::Ramp {
                 start,
                 rate,
@@ -136,6 +178,12 @@ impl TimeFunction {
                 let (b, tc) = smooth_ramp_phases(*rate, *target, *blend);
                 start + 2.0 * b + tc
             }
+            TimeFunction::HalfSine {
+                start, duration, ..
+            }
+            | TimeFunction::Pulse {
+                start, duration, ..
+            } => start + duration,
             TimeFunction::Table { points } => points.last().map_or(0.0, |p| p[0]),
         }
     }
@@ -182,6 +230,24 @@ impl TimeFunction {
                     None
                 }
             }
+            TimeFunction::HalfSine {
+                start,
+                duration,
+                peak: value,
+            }
+            | TimeFunction::Pulse {
+                start,
+                duration,
+                value,
+            } => {
+                if ![*start, *duration, *value].iter().all(|v| v.is_finite()) {
+                    Some("start, duration and the value must be finite".into())
+                } else if *duration <= 0.0 {
+                    Some(format!("duration must be > 0 s, got {duration}"))
+                } else {
+                    None
+                }
+            }
             TimeFunction::Table { points } => {
                 if points.is_empty() {
                     Some("points is empty".into())
@@ -210,6 +276,16 @@ impl TimeFunction {
                 blend,
                 ..
             } => (target.abs(), start.abs().max(blend.abs())),
+            TimeFunction::HalfSine {
+                start,
+                duration,
+                peak: value,
+            }
+            | TimeFunction::Pulse {
+                start,
+                duration,
+                value,
+            } => (value.abs(), start.abs().max((start + duration).abs())),
             TimeFunction::Table { points } => points.iter().fold((0.0, 0.0), |(v, t), p| {
                 (f64::max(v, p[1].abs()), f64::max(t, p[0].abs()))
             }),
@@ -271,6 +347,17 @@ fn smooth_ramp(start: f64, rate: f64, target: f64, blend: f64, t: f64) -> (f64, 
         return (x, v * 0.5 * (1.0 + (pi * tau2 / b).cos()));
     }
     (target, 0.0)
+}
+
+/// Value and rate of the half-sine pulse.
+fn half_sine(start: f64, duration: f64, peak: f64, t: f64) -> (f64, f64) {
+    let tau = t - start;
+    if duration <= 0.0 || tau < 0.0 || tau > duration {
+        return (0.0, 0.0);
+    }
+    let w = std::f64::consts::PI / duration;
+    let (s, c) = (w * tau).sin_cos();
+    (peak * s, peak * w * c)
 }
 
 fn table_value(points: &[[f64; 2]], t: f64) -> (f64, f64) {
@@ -341,6 +428,41 @@ mod tests {
         }
         // peak speed is the nominal rate
         assert!((f.rate(0.1 + 0.07) + 0.1).abs() < 1e-12);
+    }
+
+    /// Catches a half-sine pulse with the wrong peak, support or rate, and a pulse
+    /// whose bad duration is accepted.
+    #[test]
+    fn half_sine_and_pulse() {
+        let f = TimeFunction::HalfSine {
+            start: 0.1,
+            duration: 0.05,
+            peak: 25e3,
+        };
+        assert_eq!(f.value(0.09), 0.0);
+        assert_eq!(f.value(0.16), 0.0);
+        assert!((f.value(0.125) - 25e3).abs() < 1e-9);
+        assert!((f.end_time() - 0.15).abs() < 1e-15);
+        let h = 1e-8;
+        let t = 0.11;
+        let num = (f.value(t + h) - f.value(t - h)) / (2.0 * h);
+        assert!((num - f.rate(t)).abs() < 1e-3 * f.rate(t).abs());
+        let p = TimeFunction::Pulse {
+            start: 0.1,
+            duration: 0.05,
+            value: 2.0,
+        };
+        assert_eq!(p.value(0.12), 2.0);
+        assert_eq!(p.value(0.15), 0.0);
+        assert_eq!(p.extremes(), (2.0, 0.15000000000000002));
+        for d in [0.0, -1.0, f64::NAN] {
+            let bad = TimeFunction::HalfSine {
+                start: 0.0,
+                duration: d,
+                peak: 1.0,
+            };
+            assert!(bad.problem().is_some(), "{d}");
+        }
     }
 
     /// Catches a wrong interpolation segment in tables.
