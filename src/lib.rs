@@ -27,6 +27,7 @@ pub mod math;
 pub mod model;
 pub mod motion;
 pub mod report;
+pub mod scenario;
 pub mod seed;
 pub mod side;
 pub mod solver;

@@ -2,5 +2,6 @@
 
 pub mod axlebox;
 pub mod post;
+pub mod running;
 pub mod slant;
 pub mod statics;

@@ -13,6 +13,7 @@ mod conicity;
 mod creep;
 mod progress;
 mod report;
+mod run;
 mod slant;
 mod statics;
 mod wagon;
@@ -37,6 +38,8 @@ pub enum Command {
     Static(statics::Args),
     /// Slant (twist) tests on the rig: Tables 4.1/4.2 and Fig. 4.2.
     Slant(slant::Args),
+    /// Run a vehicle on track from a scenario: histories, Q, Y, Y/Q, derailment stop.
+    Run(run::Args),
     /// Equivalent conicity (EN 15302) of a wheel/rail profile pair, with Δr(y) tables.
     Conicity(conicity::Args),
     /// Creep forces of one contact ellipse (Kalker linear, FASTSIM, saturation laws).
@@ -69,6 +72,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Axlebox(a) => axlebox::run_cmd(a),
         Command::Static(a) => statics::run_cmd(a),
         Command::Slant(a) => slant::run_cmd(a),
+        Command::Run(a) => run::run_cmd(a),
         Command::Conicity(a) => conicity::run(a),
         Command::Creep(a) => creep::run(a),
     }

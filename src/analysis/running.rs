@@ -1,0 +1,681 @@
+//! A vehicle running on track (issue 8 §3): the scenario's contact composed onto the
+//! vehicle (one `wheel_rail` element per `[[wheelset]]`), the impulse and the field
+//! acceleration added, the system attached to the moving track frame, brought to
+//! quasi-static equilibrium at t = 0, integrated under a monitor that stops at a
+//! derailment; time histories and a summary (`docs/running.md`).
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::bodies::BodyId;
+use crate::elements::ElementId;
+use crate::error::{InputError, InputErrors};
+use crate::model::schema::{AppliedForceSpec, ModelFile};
+use crate::model::validate;
+use crate::motion::TimeFunction;
+use crate::scenario::{ImpulseShape, Scenario};
+use crate::solver::{
+    integrate_monitored, solve_static, Outcome, SolveError, SolveInfo, StaticInfo, StaticSettings,
+};
+use crate::system::{System, Workspace};
+use crate::track::run::TrackRun;
+
+/// Name of the contact parameter set composed from the scenario's `[contact]`.
+pub const CONTACT_SET: &str = "scenario_contact";
+
+/// One wheelset of the run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunWheelset {
+    /// Wheelset index i.
+    pub index: u32,
+    /// Body name.
+    pub body: String,
+    /// Contact element name.
+    pub contact: String,
+    #[serde(skip)]
+    element: ElementId,
+}
+
+/// The assembled system of a run and where to read its signals.
+#[derive(Debug, Clone)]
+pub struct RunningSystem {
+    /// The system on track (field acceleration and track run set).
+    pub system: System,
+    /// Wheelsets, by increasing index.
+    pub wheelsets: Vec<RunWheelset>,
+    /// Friction elements (sidebearers, friction springs): name and id.
+    pub friction: Vec<(String, ElementId)>,
+    /// The car body (the heaviest body that is not a wheelset), if any.
+    pub car_body: Option<(String, BodyId)>,
+}
+
+/// Compose the scenario's contact and impulse onto the vehicle's model data.
+pub fn compose(s: &Scenario) -> Result<ModelFile, InputErrors> {
+    let spec = &s.vehicle.spec;
+    let src = &s.vehicle.source;
+    if spec.wheelset.is_empty() {
+        return Err(InputErrors(vec![InputError::new(
+            src,
+            "wheelset",
+            "the model has no [[wheelset]] entries: nothing runs on the rails",
+        )]));
+    }
+    let mut out = spec.clone();
+    out.wheel_rail_type
+        .insert(CONTACT_SET.to_string(), s.contact.clone());
+    for (k, w) in spec.wheelset.iter().enumerate() {
+        if spec.wheel_rail.iter().any(|e| e.i == w.body) {
+            continue; // the vehicle brings its own contact on this body
+        }
+        let body = spec.body.iter().find(|b| b.name == w.body).ok_or_else(|| {
+            InputErrors(vec![InputError::new(
+                src,
+                format!("wheelset[{k}].body"),
+                format!("`{}` is not a body", w.body),
+            )])
+        })?;
+        let spin = body
+            .inertia
+            .map(|i| i[1])
+            .unwrap_or_else(|| body.inertia_tensor.map(|t| t[1][1]).unwrap_or(0.0));
+        let mut t = toml::Table::new();
+        t.insert("name".into(), format!("track_contact_{}", w.index).into());
+        t.insert("i".into(), w.body.clone().into());
+        t.insert("j".into(), "ground".into());
+        t.insert(
+            "point".into(),
+            toml::Value::Array(body.position.iter().map(|&v| v.into()).collect()),
+        );
+        t.insert("type".into(), CONTACT_SET.into());
+        if s.contact.rolling_radius.is_none() {
+            t.insert("rolling_radius".into(), w.rolling_radius.into());
+        }
+        if s.contact.contact_half_spacing.is_none() {
+            t.insert("contact_half_spacing".into(), w.contact_half_spacing.into());
+        }
+        if s.contact.spin_inertia.is_none() {
+            t.insert("spin_inertia".into(), spin.into());
+        }
+        let e = toml::Value::Table(t)
+            .try_into()
+            .map_err(|e: toml::de::Error| {
+                InputErrors(vec![InputError::new(&s.source, "contact", e.to_string())])
+            })?;
+        out.wheel_rail.push(e);
+    }
+    if let Some(i) = &s.impulse {
+        let Some(w) = spec.wheelset.iter().find(|w| w.index == i.wheelset) else {
+            return Err(InputErrors(vec![InputError::new(
+                &s.source,
+                "impulse.wheelset",
+                format!(
+                    "the vehicle has no wheelset {} (it has {})",
+                    i.wheelset,
+                    spec.wheelset
+                        .iter()
+                        .map(|w| w.index.to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )]));
+        };
+        let point = spec
+            .body
+            .iter()
+            .find(|b| b.name == w.body)
+            .map(|b| b.position)
+            .unwrap_or([0.0; 3]);
+        let magnitude = match i.shape {
+            ImpulseShape::HalfSine => TimeFunction::HalfSine {
+                start: i.start,
+                duration: i.duration,
+                peak: i.peak,
+            },
+            ImpulseShape::Rectangle => TimeFunction::Pulse {
+                start: i.start,
+                duration: i.duration,
+                value: i.peak,
+            },
+        };
+        out.applied_force.push(AppliedForceSpec {
+            name: format!("impulse_{}", i.wheelset),
+            i: w.body.clone(),
+            j: "ground".into(),
+            point,
+            point_j: None,
+            axis: None,
+            x_axis: None,
+            type_name: None,
+            direction: Some([0.0, 1.0, 0.0]),
+            magnitude: Some(magnitude),
+        });
+    }
+    Ok(out)
+}
+
+/// Errors of the composed contact set, moved to the scenario's `[contact]` table.
+fn relocate(mut errs: InputErrors, scenario: &str) -> InputErrors {
+    let prefix = format!("wheel_rail_type.{CONTACT_SET}.");
+    for e in &mut errs.0 {
+        if let Some(rest) = e.field.strip_prefix(&prefix) {
+            e.field = format!("contact.{rest}");
+            e.file = scenario.to_string();
+        }
+    }
+    errs
+}
+
+/// Assemble the scenario's system on track.
+pub fn build(s: &Scenario) -> Result<RunningSystem, InputErrors> {
+    let spec = compose(s)?;
+    let mut system =
+        validate::assemble(&spec, &s.vehicle.source).map_err(|e| relocate(e, &s.source))?;
+    system.gravity.y += s.lateral_acceleration;
+    let half = spec
+        .wheelset
+        .first()
+        .map(|w| {
+            s.contact
+                .contact_half_spacing
+                .unwrap_or(w.contact_half_spacing)
+        })
+        .unwrap_or(0.75);
+    system.track = Some(Arc::new(TrackRun {
+        geometry: s.geometry.clone(),
+        irregularities: s.irregularities.clone(),
+        s0: s.start,
+        speed: s.speed,
+        rail_half_spacing: half,
+    }));
+    let mut wheelsets = Vec::new();
+    for w in &spec.wheelset {
+        let Some(e) = spec.wheel_rail.iter().find(|e| e.i == w.body) else {
+            continue;
+        };
+        let element = system.element_id(&e.name).ok_or_else(|| {
+            InputErrors(vec![InputError::new(
+                &s.vehicle.source,
+                "",
+                format!("contact `{}` missing after assembly", e.name),
+            )])
+        })?;
+        wheelsets.push(RunWheelset {
+            index: w.index,
+            body: w.body.clone(),
+            contact: e.name.clone(),
+            element,
+        });
+    }
+    wheelsets.sort_by_key(|w| w.index);
+    let friction = spec
+        .friction_surface
+        .iter()
+        .map(|e| e.name.clone())
+        .chain(spec.friction_spring.iter().map(|e| e.name.clone()))
+        .filter_map(|n| system.element_id(&n).map(|id| (n, id)))
+        .collect();
+    let car_body = spec
+        .body
+        .iter()
+        .filter(|b| !spec.wheelset.iter().any(|w| w.body == b.name))
+        .max_by(|a, b| a.mass.total_cmp(&b.mass))
+        .and_then(|b| system.body_id(&b.name).map(|id| (b.name.clone(), id)));
+    Ok(RunningSystem {
+        system,
+        wheelsets,
+        friction,
+        car_body,
+    })
+}
+
+/// One group of time histories (one CSV file): column headers with units, rows per sample.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct History {
+    /// Group name (file stem).
+    pub name: String,
+    /// Column headers, `quantity_unit` (the first two `t_s`, `s_m`).
+    pub columns: Vec<String>,
+    /// One row per sample.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl History {
+    fn new(name: &str, columns: Vec<String>) -> Self {
+        let mut c = vec!["t_s".to_string(), "s_m".to_string()];
+        c.extend(columns);
+        Self {
+            name: name.into(),
+            columns: c,
+            rows: Vec::new(),
+        }
+    }
+
+    /// Column `k` as a vector.
+    pub fn column(&self, k: usize) -> Vec<f64> {
+        self.rows.iter().map(|r| r[k]).collect()
+    }
+
+    /// Index of the column with this header.
+    pub fn index(&self, header: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == header)
+    }
+
+    /// CSV text.
+    pub fn csv(&self) -> String {
+        let mut s = self.columns.join(",") + "\n";
+        for r in &self.rows {
+            let line: Vec<String> = r.iter().map(|v| format!("{v:.9e}")).collect();
+            s += &line.join(",");
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// Summary of one wheelset.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WheelsetSummary {
+    /// Wheelset index i.
+    pub index: u32,
+    /// Largest |y| relative to the track centre line [m].
+    pub max_abs_y_m: f64,
+    /// Largest |yaw| relative to the track [rad].
+    pub max_abs_yaw_rad: f64,
+    /// Largest |y| over the last 10 % of the run [m] (whether the motion decays).
+    pub final_amplitude_m: f64,
+    /// Largest |ΣY| (track-shifting force) [N].
+    pub max_abs_sum_y_n: f64,
+}
+
+/// Summary of one wheel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WheelSummary {
+    /// Label "ij": wheelset i, side j (1 right, 2 left).
+    pub name: String,
+    /// Largest wheel load Q [N].
+    pub max_q_n: f64,
+    /// Largest |Y| (lateral wheel force on the rail) [N].
+    pub max_y_n: f64,
+    /// Largest |Y|/Q over the samples with Q > 0 [-].
+    pub max_y_over_q: f64,
+}
+
+/// Where and why a run stopped early.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Failure {
+    /// Time [s].
+    pub t: f64,
+    /// Distance of the track frame [m].
+    pub s: f64,
+    /// Reason.
+    pub reason: String,
+}
+
+/// The result of a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunResult {
+    /// Scenario name.
+    pub scenario: String,
+    /// Vehicle model name.
+    pub vehicle: String,
+    /// Track name.
+    pub track: String,
+    /// Contact level.
+    pub contact_level: String,
+    /// Speed at t = 0 [m/s].
+    pub speed_m_s: f64,
+    /// Simulated time reached [s].
+    pub duration_s: f64,
+    /// Requested simulated time [s].
+    pub requested_duration_s: f64,
+    /// Per wheelset.
+    pub wheelsets: Vec<WheelsetSummary>,
+    /// Per wheel (wheelset order, right before left).
+    pub wheels: Vec<WheelSummary>,
+    /// Sum of the wheel loads at the equilibrium [N].
+    pub static_sum_q_n: f64,
+    /// Vehicle weight (mass × |field acceleration|) [N].
+    pub weight_n: f64,
+    /// Accepted integrator steps.
+    pub steps: usize,
+    /// Integrator counters.
+    pub solver: SolveInfo,
+    /// Equilibrium counters.
+    pub equilibrium: StaticInfo,
+    /// How the equilibrium was reached, when not in one Newton solve.
+    pub equilibrium_note: Option<String>,
+    /// Wall time of the integration [s].
+    pub wall_s: f64,
+    /// Wall time per simulated second (below 1: faster than real time) [-].
+    pub real_time_factor: f64,
+    /// `completed` or `failed`.
+    pub outcome: String,
+    /// Why the run stopped early.
+    pub failure: Option<Failure>,
+    /// Time histories.
+    #[serde(skip)]
+    pub histories: Vec<History>,
+}
+
+impl RunResult {
+    /// Whether the run reached its end time.
+    pub fn completed(&self) -> bool {
+        self.failure.is_none()
+    }
+
+    /// A history group by name.
+    pub fn history(&self, name: &str) -> Option<&History> {
+        self.histories.iter().find(|h| h.name == name)
+    }
+}
+
+/// Why a run could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// Bad input.
+    #[error(transparent)]
+    Input(#[from] InputErrors),
+    /// No equilibrium at the start.
+    #[error("no quasi-static equilibrium on the track at t = 0: {0}")]
+    Equilibrium(SolveError),
+}
+
+fn wheel_signals(rs: &RunningSystem, ws: &Workspace, w: &RunWheelset) -> [f64; 11] {
+    let sys = &rs.system;
+    let g = |n: &str| sys.signal_by_name(ws, w.element, n).unwrap_or(f64::NAN);
+    [
+        g("y"),
+        g("yaw"),
+        g("sum_y"),
+        g("q_right"),
+        g("y_right"),
+        g("q_left"),
+        g("y_left"),
+        g("derailed"),
+        g("flange_right"),
+        g("flange_left"),
+        g("roll"),
+    ]
+}
+
+/// Quasi-static equilibrium at t = 0 with the frame moving. The saturated spin creep
+/// forces of a conical contact (spin creepage sin δ₀/r₀ on each wheel) can keep the
+/// pseudo-transient Newton iteration from descending at the design position; it is then
+/// solved first without spin and again with it from there. If that fails too, the
+/// spin-free equilibrium is the start and the note says so (the integration settles it).
+type Equilibrium = (Vec<f64>, StaticInfo, Option<String>, System);
+
+fn equilibrium(sys: &System) -> Result<Equilibrium, SolveError> {
+    let st = StaticSettings::default();
+    let design = sys.initial_state();
+    let first = match solve_static(sys, &design, 0.0, &st) {
+        Ok((y, info)) => return Ok((y, info, None, sys.clone())),
+        Err(e) => e,
+    };
+    let mut no_spin = sys.clone();
+    let mut changed = false;
+    for e in &mut no_spin.elements {
+        if let crate::elements::Element::WheelRail(w) = &mut e.element {
+            changed |= w.spin;
+            w.spin = false;
+        }
+    }
+    if !changed {
+        return Err(first);
+    }
+    let (y1, info1) = solve_static(&no_spin, &design, 0.0, &st)?;
+    match solve_static(sys, &y1, 0.0, &st) {
+        Ok((y, info)) => Ok((
+            y,
+            info,
+            Some("equilibrium reached in two stages (without, then with the spin creep)".into()),
+            sys.clone(),
+        )),
+        Err(e) => Ok((
+            y1,
+            info1,
+            Some(format!(
+                "equilibrium without the spin creep forces (with them: {}); the integration settles them",
+                e.reason
+            )),
+            no_spin,
+        )),
+    }
+}
+
+/// Run the scenario; `progress` gets the simulated time after every step.
+pub fn run(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<RunResult, RunError> {
+    let rs = build(s)?;
+    let sys = &rs.system;
+    let (y0, equilibrium, equilibrium_note, solved) =
+        equilibrium(sys).map_err(RunError::Equilibrium)?;
+    // the wheel loads of the system whose equilibrium was solved
+    let mut ws = Workspace::new(&solved);
+    let mut dy = vec![0.0; sys.n_states()];
+    solved.rhs_into(0.0, &y0, &mut ws, &mut dy);
+    let static_sum_q_n: f64 = rs
+        .wheelsets
+        .iter()
+        .map(|w| {
+            let v = wheel_signals(&rs, &ws, w);
+            v[3] + v[5]
+        })
+        .sum();
+    let weight_n = sys.total_mass() * sys.gravity.norm();
+    let run_track = sys.track.clone().expect("track set by build");
+    let s_at = |t: f64| run_track.frame(t).s;
+    let clock = Instant::now();
+    let mut mws = Workspace::new(sys);
+    let mut mdy = vec![0.0; sys.n_states()];
+    let mut monitor = |t: f64, state: Option<&[f64]>| -> Option<String> {
+        let Some(y) = state else {
+            progress(t);
+            return None;
+        };
+        sys.rhs_into(t, y, &mut mws, &mut mdy);
+        for w in &rs.wheelsets {
+            let v = wheel_signals(&rs, &mws, w);
+            if v[7] >= 0.5 {
+                let side = if v[0] > 0.0 { "left" } else { "right" };
+                return Some(format!(
+                    "derailment: wheelset {} {side} wheel past the flange (|y| = {:.1} mm) at t = {t:.4} s, s = {:.2} m",
+                    w.index,
+                    v[0].abs() * 1e3,
+                    s_at(t)
+                ));
+            }
+        }
+        None
+    };
+    let run = integrate_monitored(
+        sys,
+        &y0,
+        0.0,
+        s.duration,
+        s.sample_interval,
+        &s.ode,
+        &mut monitor,
+    );
+    let wall_s = clock.elapsed().as_secs_f64();
+    let histories = histories(&rs, &run.trajectory.t, &run.trajectory.y, &s_at);
+    let reached = run.trajectory.t.last().copied().unwrap_or(0.0);
+    let failure = match &run.outcome {
+        Outcome::Completed => None,
+        Outcome::Failed { t, element, reason } => Some(Failure {
+            t: *t,
+            s: s_at(*t),
+            reason: match element {
+                Some(e) => format!("{reason} (element `{e}` produced a non-finite load)"),
+                None => reason.clone(),
+            },
+        }),
+    };
+    let (wheelsets, wheels) = summaries(&rs, &histories);
+    let info = run.info.clone();
+    Ok(RunResult {
+        scenario: s.name.clone(),
+        vehicle: s.vehicle.spec.model.name.clone(),
+        track: s.track_name.clone(),
+        contact_level: s.contact.level.clone().unwrap_or_default(),
+        speed_m_s: s.initial_speed(),
+        duration_s: reached,
+        requested_duration_s: s.duration,
+        wheelsets,
+        wheels,
+        static_sum_q_n,
+        weight_n,
+        steps: run.info.steps,
+        solver: info,
+        equilibrium,
+        equilibrium_note,
+        wall_s,
+        real_time_factor: if reached > 0.0 {
+            wall_s / reached
+        } else {
+            f64::INFINITY
+        },
+        outcome: if failure.is_none() {
+            "completed".into()
+        } else {
+            "failed".into()
+        },
+        failure,
+        histories,
+    })
+}
+
+/// Histories at every sample: wheelsets, wheels, friction elements, car body.
+fn histories(
+    rs: &RunningSystem,
+    t: &[f64],
+    y: &[Vec<f64>],
+    s_at: &dyn Fn(f64) -> f64,
+) -> Vec<History> {
+    let sys = &rs.system;
+    let mut cols_ws = Vec::new();
+    let mut cols_w = Vec::new();
+    for w in &rs.wheelsets {
+        let i = w.index;
+        cols_ws.extend([
+            format!("y{i}_m"),
+            format!("yaw{i}_rad"),
+            format!("roll{i}_rad"),
+            format!("sum_y{i}_n"),
+        ]);
+        for j in [1, 2] {
+            cols_w.extend([
+                format!("q{i}{j}_n"),
+                format!("y{i}{j}_n"),
+                format!("y_over_q{i}{j}"),
+                format!("flange{i}{j}_n"),
+            ]);
+        }
+    }
+    let mut h_ws = History::new("wheelsets", cols_ws);
+    let mut h_w = History::new("wheels", cols_w);
+    let mut h_f = History::new(
+        "friction",
+        rs.friction
+            .iter()
+            .flat_map(|(n, _)| [format!("{n}_force_n"), format!("{n}_normal_load_n")])
+            .collect(),
+    );
+    let mut h_b = History::new(
+        "car_body",
+        [
+            "ax_m_s2", "ay_m_s2", "az_m_s2", "roll_rad", "yaw_rad", "y_m",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+    );
+    let mut ws = Workspace::new(sys);
+    let mut dy = vec![0.0; sys.n_states()];
+    for (&tk, yk) in t.iter().zip(y) {
+        sys.rhs_into(tk, yk, &mut ws, &mut dy);
+        let sk = s_at(tk);
+        let mut r_ws = vec![tk, sk];
+        let mut r_w = vec![tk, sk];
+        for w in &rs.wheelsets {
+            let v = wheel_signals(rs, &ws, w);
+            r_ws.extend([v[0], v[1], v[10], v[2]]);
+            let ratio = |y: f64, q: f64| if q > 0.0 { y / q } else { 0.0 };
+            r_w.extend([v[3], v[4], ratio(v[4], v[3]), v[8]]);
+            r_w.extend([v[5], v[6], ratio(v[6], v[5]), v[9]]);
+        }
+        h_ws.rows.push(r_ws);
+        h_w.rows.push(r_w);
+        let mut r_f = vec![tk, sk];
+        for (_, id) in &rs.friction {
+            r_f.push(sys.signal_by_name(&ws, *id, "force").unwrap_or(f64::NAN));
+            r_f.push(
+                sys.signal_by_name(&ws, *id, "normal_load")
+                    .unwrap_or(f64::NAN),
+            );
+        }
+        h_f.rows.push(r_f);
+        if let Some((_, b)) = &rs.car_body {
+            let ui = sys.u_index(*b);
+            let qi = sys.q_index(*b);
+            h_b.rows.push(vec![
+                tk,
+                sk,
+                dy[ui],
+                dy[ui + 1],
+                dy[ui + 2],
+                yk[qi + 3],
+                yk[qi + 5],
+                yk[qi + 1],
+            ]);
+        }
+    }
+    let mut out = vec![h_ws, h_w];
+    if !rs.friction.is_empty() {
+        out.push(h_f);
+    }
+    if rs.car_body.is_some() {
+        out.push(h_b);
+    }
+    out
+}
+
+fn summaries(rs: &RunningSystem, h: &[History]) -> (Vec<WheelsetSummary>, Vec<WheelSummary>) {
+    let (hw, hq) = (&h[0], &h[1]);
+    let n = hw.rows.len();
+    let tail = n - (n / 10).max(1).min(n);
+    let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let mut wheelsets = Vec::new();
+    let mut wheels = Vec::new();
+    for w in &rs.wheelsets {
+        let i = w.index;
+        let col = |hist: &History, name: &str| hist.index(name).map(|k| hist.column(k));
+        let y = col(hw, &format!("y{i}_m")).unwrap_or_default();
+        let yaw = col(hw, &format!("yaw{i}_rad")).unwrap_or_default();
+        let sy = col(hw, &format!("sum_y{i}_n")).unwrap_or_default();
+        wheelsets.push(WheelsetSummary {
+            index: i,
+            max_abs_y_m: max_abs(&y),
+            max_abs_yaw_rad: max_abs(&yaw),
+            final_amplitude_m: if y.is_empty() {
+                0.0
+            } else {
+                max_abs(&y[tail..])
+            },
+            max_abs_sum_y_n: max_abs(&sy),
+        });
+        for j in [1, 2] {
+            let q = col(hq, &format!("q{i}{j}_n")).unwrap_or_default();
+            let yy = col(hq, &format!("y{i}{j}_n")).unwrap_or_default();
+            let r = col(hq, &format!("y_over_q{i}{j}")).unwrap_or_default();
+            wheels.push(WheelSummary {
+                name: format!("{i}{j}"),
+                max_q_n: q.iter().cloned().fold(0.0, f64::max),
+                max_y_n: max_abs(&yy),
+                max_y_over_q: max_abs(&r),
+            });
+        }
+    }
+    (wheelsets, wheels)
+}

@@ -1,0 +1,530 @@
+//! Running scenarios (issue 8 §3): a vehicle on a track at a speed, with a contact level,
+//! irregularities, an optional lateral impulse on one wheelset and a steady lateral field
+//! acceleration. A scenario is a TOML file (every table `deny_unknown_fields`; format in
+//! `docs/running.md`), or one of the embedded ones in `scenarios/`.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::elements::wheel_rail::WheelRailType;
+use crate::error::{toml_error, InputError, InputErrors};
+use crate::model::{self, compose::Source, Model};
+use crate::solver::OdeSettings;
+use crate::track::frame::SpeedProfile;
+use crate::track::geometry::TrackGeometry;
+use crate::track::geometry_file;
+use crate::track::irregularity::IrregularityProfile;
+use crate::track::synthesis::SynthesisSpec;
+
+/// Built-in scenarios: (name, TOML text).
+pub const EMBEDDED: &[(&str, &str)] = &[
+    (
+        "y25_tare_straight",
+        include_str!("../scenarios/y25_tare_straight.toml"),
+    ),
+    (
+        "y25_laden_straight",
+        include_str!("../scenarios/y25_laden_straight.toml"),
+    ),
+];
+
+/// Longest run accepted [s] (the histories are kept in memory).
+pub const MAX_DURATION: f64 = 3600.0;
+
+/// Highest speed accepted [m/s] (150 m/s = 540 km/h).
+pub const MAX_SPEED: f64 = 150.0;
+
+/// A scenario file as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Name of the scenario (default: the file name).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Vehicle model: a file relative to the scenario, or an embedded model name.
+    pub vehicle: String,
+    /// Track geometry: a file relative to the scenario, or an embedded track name.
+    pub track: String,
+    /// Distance of the vehicle's track frame at t = 0 [m] (default 0).
+    #[serde(default)]
+    pub start: f64,
+    /// Speed at t = 0 [m/s].
+    pub speed: f64,
+    /// Constant acceleration along the track [m/s²] (default 0: constant speed).
+    #[serde(default)]
+    pub acceleration: f64,
+    /// Simulated time [s].
+    pub duration: f64,
+    /// Wheel–rail contact parameters (the `[[wheel_rail]]` parameters).
+    pub contact: WheelRailType,
+    /// Track irregularities (default: perfect track).
+    #[serde(default)]
+    pub irregularities: Option<IrregularitiesSpec>,
+    /// A lateral force pulse on one wheelset (default: none).
+    #[serde(default)]
+    pub impulse: Option<ImpulseSpec>,
+    /// A steady field acceleration added to gravity.
+    #[serde(default)]
+    pub field: FieldSpec,
+    /// Integrator settings.
+    #[serde(default)]
+    pub solver: SolverSpec,
+    /// Output sampling.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// `[irregularities]`: a measured CSV file or a PSD synthesis.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IrregularitiesSpec {
+    /// Measured-geometry CSV, relative to the scenario.
+    #[serde(default)]
+    pub file: Option<String>,
+    /// `[irregularities.synthesis]`: a PSD synthesis with a seed.
+    #[serde(default)]
+    pub synthesis: Option<SynthesisSpec>,
+}
+
+/// Shape of the impulse.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ImpulseShape {
+    /// peak·sin(π(t − start)/duration).
+    #[default]
+    HalfSine,
+    /// peak over the whole duration.
+    Rectangle,
+}
+
+/// `[impulse]`: a lateral force pulse at the centre of one wheelset.
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImpulseSpec {
+    /// Wheelset index i (default 1).
+    #[serde(default = "one")]
+    pub wheelset: u32,
+    /// Peak force toward +y (left) [N].
+    pub peak: f64,
+    /// Duration [s] (default 0.05).
+    #[serde(default = "default_impulse_duration")]
+    pub duration: f64,
+    /// Start time [s] (default 0.1).
+    #[serde(default = "default_impulse_start")]
+    pub start: f64,
+    /// `half_sine` (default) or `rectangle`.
+    #[serde(default)]
+    pub shape: ImpulseShape,
+}
+
+fn one() -> u32 {
+    1
+}
+fn default_impulse_duration() -> f64 {
+    0.05
+}
+fn default_impulse_start() -> f64 {
+    0.1
+}
+
+/// `[field]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FieldSpec {
+    /// Steady lateral acceleration toward +y added to gravity [m/s²] (default 0).
+    #[serde(default)]
+    pub lateral_acceleration: f64,
+}
+
+/// `[solver]`: every key optional (defaults of [`OdeSettings`]).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    /// Relative tolerance [-] (default 1e-6).
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of positions and angles [m, rad] (default 1e-8).
+    pub atol_position: Option<f64>,
+    /// Absolute tolerance of velocities [m/s, rad/s] (default 1e-6).
+    pub atol_velocity: Option<f64>,
+    /// Wall-time bound of the run [s] (default 600).
+    pub max_wall_time: Option<f64>,
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Sample interval of the histories [s] (default 0.005).
+    #[serde(default = "default_interval")]
+    pub interval: f64,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self {
+            interval: default_interval(),
+        }
+    }
+}
+
+fn default_interval() -> f64 {
+    0.005
+}
+
+/// A lateral impulse, resolved.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Impulse {
+    /// Wheelset index i.
+    pub wheelset: u32,
+    /// Peak force toward +y [N].
+    pub peak: f64,
+    /// Duration [s].
+    pub duration: f64,
+    /// Start [s].
+    pub start: f64,
+    /// Shape.
+    pub shape: ImpulseShape,
+}
+
+/// A scenario ready to run: the vehicle loaded, the track and irregularities built.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Where it came from (file path or `<embedded:NAME>`).
+    pub source: String,
+    /// Name.
+    pub name: String,
+    /// The vehicle.
+    pub vehicle: Model,
+    /// Track name as given.
+    pub track_name: String,
+    /// Track geometry.
+    pub geometry: TrackGeometry,
+    /// Irregularities (`None`: perfect track).
+    pub irregularities: Option<IrregularityProfile>,
+    /// s of the track frame at t = 0 [m].
+    pub start: f64,
+    /// Speed profile.
+    pub speed: SpeedProfile,
+    /// Simulated time [s].
+    pub duration: f64,
+    /// Contact parameters.
+    pub contact: WheelRailType,
+    /// Impulse.
+    pub impulse: Option<Impulse>,
+    /// Steady lateral field acceleration [m/s²].
+    pub lateral_acceleration: f64,
+    /// Integrator settings.
+    pub ode: OdeSettings,
+    /// Sample interval [s].
+    pub sample_interval: f64,
+}
+
+fn err(source: &str, field: &str, reason: impl Into<String>) -> InputErrors {
+    InputErrors(vec![InputError::new(source, field, reason)])
+}
+
+/// Resolve a reference to a vehicle or a track: a file next to the scenario, or an embedded name.
+fn resolve(scenario: &Source, reference: &str, embedded: &[&str]) -> Source {
+    let stem = reference.strip_suffix(".toml").unwrap_or(reference);
+    let is_embedded = embedded.contains(&stem);
+    match scenario {
+        Source::Embedded(_) => Source::Embedded(stem.to_string()),
+        Source::File(p) => {
+            let candidate = p.parent().unwrap_or(Path::new(".")).join(reference);
+            if candidate.exists() || !is_embedded {
+                Source::File(candidate)
+            } else {
+                Source::Embedded(stem.to_string())
+            }
+        }
+    }
+}
+
+/// The vehicle a reference names (relative to the scenario `source`, or embedded).
+pub fn load_vehicle(scenario: &Source, reference: &str, field: &str) -> Result<Model, InputErrors> {
+    let names: Vec<&str> = model::EMBEDDED.iter().map(|(n, _)| *n).collect();
+    let name = scenario.display();
+    match resolve(scenario, reference, &names) {
+        Source::Embedded(n) => {
+            if !names.contains(&n.as_str()) {
+                return Err(err(
+                    &name,
+                    field,
+                    format!(
+                        "no such built-in vehicle `{n}` (known: {})",
+                        names.join(", ")
+                    ),
+                ));
+            }
+            model::embedded(&n)
+        }
+        Source::File(p) => {
+            if !p.exists() {
+                return Err(err(
+                    &name,
+                    field,
+                    format!(
+                        "`{}` is neither a file nor a built-in vehicle ({})",
+                        p.display(),
+                        names.join(", ")
+                    ),
+                ));
+            }
+            model::load(&p)
+        }
+    }
+}
+
+fn load_track(scenario: &Source, reference: &str) -> Result<TrackGeometry, InputErrors> {
+    let names: Vec<&str> = geometry_file::EMBEDDED.iter().map(|(n, _)| *n).collect();
+    let name = scenario.display();
+    match resolve(scenario, reference, &names) {
+        Source::Embedded(n) => {
+            if !names.contains(&n.as_str()) {
+                return Err(err(
+                    &name,
+                    "track",
+                    format!("no such built-in track `{n}` (known: {})", names.join(", ")),
+                ));
+            }
+            geometry_file::embedded(&n)
+        }
+        Source::File(p) => {
+            if !p.exists() {
+                return Err(err(
+                    &name,
+                    "track",
+                    format!(
+                        "`{}` is neither a file nor a built-in track ({})",
+                        p.display(),
+                        names.join(", ")
+                    ),
+                ));
+            }
+            geometry_file::load(&p)
+        }
+    }
+}
+
+/// Parse a scenario from TOML text read from `source`.
+pub fn parse(text: &str, source: &Source) -> Result<Scenario, InputErrors> {
+    let name = source.display();
+    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(&name, text, &e, ""))?;
+    let file: ScenarioFile = serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        toml_error(&name, text, e.inner(), &path)
+    })?;
+    resolve_file(file, source)
+}
+
+/// Load a scenario file.
+pub fn load(path: &Path) -> Result<Scenario, InputErrors> {
+    let source = Source::File(path.to_path_buf());
+    let text =
+        crate::error::read_text_file(path, &source.display()).map_err(|e| InputErrors(vec![e]))?;
+    parse(&text, &source)
+}
+
+/// A built-in scenario by name.
+pub fn embedded(name: &str) -> Result<Scenario, InputErrors> {
+    let (_, text) = EMBEDDED.iter().find(|(n, _)| *n == name).ok_or_else(|| {
+        err(
+            &format!("<embedded:scenarios/{name}>"),
+            "",
+            "no such built-in scenario",
+        )
+    })?;
+    parse(text, &Source::Embedded(name.to_string()))
+}
+
+fn resolve_file(f: ScenarioFile, source: &Source) -> Result<Scenario, InputErrors> {
+    let name = source.display();
+    let mut errors = Vec::new();
+    let mut e = |field: &str, reason: String| errors.push(InputError::new(&name, field, reason));
+    if !(f.start.is_finite() && f.start.abs() <= 1e7) {
+        e(
+            "start",
+            format!("must be a distance within ±1e7 m, got {}", f.start),
+        );
+    }
+    if !f.acceleration.is_finite() || f.acceleration.abs() > 10.0 {
+        e(
+            "acceleration",
+            format!("must be within ±10 m/s², got {}", f.acceleration),
+        );
+    }
+    let fa = f.field.lateral_acceleration;
+    if !(fa.is_finite() && fa.abs() < 10.0) {
+        e(
+            "field.lateral_acceleration",
+            format!("must be a finite acceleration below 10 m/s², got {fa}"),
+        );
+    }
+    let mut ode = OdeSettings::default();
+    for (field, v, lo, hi, slot) in [
+        ("solver.rtol", f.solver.rtol, 1e-12, 0.1, &mut ode.rtol),
+        (
+            "solver.atol_position",
+            f.solver.atol_position,
+            1e-15,
+            1e-2,
+            &mut ode.atol_position,
+        ),
+        (
+            "solver.atol_velocity",
+            f.solver.atol_velocity,
+            1e-15,
+            1.0,
+            &mut ode.atol_velocity,
+        ),
+        (
+            "solver.max_wall_time",
+            f.solver.max_wall_time,
+            0.0,
+            1e6,
+            &mut ode.max_wall_time,
+        ),
+    ] {
+        if let Some(v) = v {
+            if v.is_finite() && v >= lo && v <= hi {
+                *slot = v;
+            } else {
+                e(field, format!("must be within [{lo:e}, {hi:e}], got {v}"));
+            }
+        }
+    }
+    let iv = f.output.interval;
+    if !(iv.is_finite() && (1e-5..=1.0).contains(&iv)) {
+        e(
+            "output.interval",
+            format!("must be a sample interval within [1e-5, 1] s, got {iv}"),
+        );
+    }
+    let impulse = f.impulse.as_ref().map(|i| Impulse {
+        wheelset: i.wheelset,
+        peak: i.peak,
+        duration: i.duration,
+        start: i.start,
+        shape: i.shape,
+    });
+    if let Some(i) = &impulse {
+        if !(i.peak.is_finite() && i.peak.abs() <= 1e7) {
+            e(
+                "impulse.peak",
+                format!("must be a force within ±1e7 N, got {}", i.peak),
+            );
+        }
+        if !(i.duration.is_finite() && i.duration > 0.0 && i.duration <= 100.0) {
+            e(
+                "impulse.duration",
+                format!("must be within (0, 100] s, got {}", i.duration),
+            );
+        }
+        if !(i.start.is_finite() && (0.0..=MAX_DURATION).contains(&i.start)) {
+            e(
+                "impulse.start",
+                format!("must be within [0, {MAX_DURATION}] s, got {}", i.start),
+            );
+        }
+    }
+    let vehicle = load_vehicle(source, &f.vehicle, "vehicle");
+    let geometry = load_track(source, &f.track);
+    let irregularities = match &f.irregularities {
+        None => Ok(None),
+        Some(spec) => match (&spec.file, &spec.synthesis) {
+            (Some(file), None) => {
+                let path = match source {
+                    Source::File(p) => p.parent().unwrap_or(Path::new(".")).join(file),
+                    Source::Embedded(_) => PathBuf::from(file),
+                };
+                IrregularityProfile::from_csv(&path).map(Some)
+            }
+            (None, Some(syn)) => syn.synthesize(&name).map(Some),
+            _ => Err(err(
+                &name,
+                "irregularities",
+                "give either `file` (a measured CSV) or `[irregularities.synthesis]`, exactly one",
+            )),
+        },
+    };
+    let mut all = errors;
+    let (vehicle, geometry, irregularities) = match (vehicle, geometry, irregularities) {
+        (Ok(v), Ok(g), Ok(i)) if all.is_empty() => (v, g, i),
+        (v, g, i) => {
+            for r in [v.err(), g.err(), i.err()].into_iter().flatten() {
+                all.extend(r.0);
+            }
+            return Err(InputErrors(all));
+        }
+    };
+    let speed = if f.acceleration == 0.0 {
+        SpeedProfile::Constant { speed: f.speed }
+    } else {
+        SpeedProfile::Ramp {
+            speed_start: f.speed,
+            acceleration: f.acceleration,
+        }
+    };
+    let scenario_name = f.name.clone().unwrap_or_else(|| match source {
+        Source::File(p) => p
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        Source::Embedded(n) => n.clone(),
+    });
+    let s = Scenario {
+        source: name,
+        name: scenario_name,
+        vehicle,
+        track_name: f.track,
+        geometry,
+        irregularities,
+        start: f.start,
+        speed,
+        duration: f.duration,
+        contact: f.contact,
+        impulse,
+        lateral_acceleration: fa,
+        ode,
+        sample_interval: iv,
+    };
+    s.validate()?;
+    Ok(s)
+}
+
+impl Scenario {
+    /// Check the speed and the duration (also after command-line overrides); errors name
+    /// the scenario's fields.
+    pub fn validate(&self) -> Result<(), InputErrors> {
+        let d = self.duration;
+        if !(d.is_finite() && d > 0.0 && d <= MAX_DURATION) {
+            return Err(err(
+                &self.source,
+                "duration",
+                format!("must be within (0, {MAX_DURATION}] s, got {d}"),
+            ));
+        }
+        self.speed
+            .validate(d, &self.source, "speed")
+            .map_err(|e| InputErrors(vec![e]))?;
+        let (_, v0, _) = self.speed.at(0.0);
+        let (_, v1, _) = self.speed.at(d);
+        if v0.max(v1) > MAX_SPEED {
+            return Err(err(
+                &self.source,
+                "speed",
+                format!("must stay at most {MAX_SPEED} m/s, got {}", v0.max(v1)),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Speed at t = 0 [m/s].
+    pub fn initial_speed(&self) -> f64 {
+        self.speed.at(0.0).1
+    }
+}

@@ -1,0 +1,276 @@
+//! `raildyn run` (issue 8 §3): the default scenario's JSON, a centred wagon that stays
+//! centred with ΣQ equal to its weight, bad input (exit 2 naming the field), and runs that
+//! stop early (exit 1, partial histories kept). Each run is short (release build).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn raildyn() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_raildyn"))
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("raildyn-run-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const BASE: &str = r#"
+vehicle = "y25_tare"
+track = "straight"
+speed = 20.0
+duration = 1.0
+
+[contact]
+level = "conicity"
+conicity = 0.2
+friction = 0.3
+"#;
+
+fn scenario(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Rows of a CSV history: header and values.
+fn csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// Catches a default run that fails, or whose JSON lacks the summary keys or holds
+/// non-finite values.
+#[test]
+fn default_run_gives_the_summary() {
+    let o = raildyn()
+        .args(["run", "--duration", "0.5", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "speed_m_s",
+        "duration_s",
+        "steps",
+        "wall_s",
+        "real_time_factor",
+        "static_sum_q_n",
+        "weight_n",
+    ] {
+        assert!(v[key].as_f64().unwrap().is_finite(), "{key}: {}", v[key]);
+    }
+    assert_eq!(v["outcome"], "completed");
+    assert_eq!(v["speed_m_s"], 20.0);
+    assert!((v["duration_s"].as_f64().unwrap() - 0.5).abs() < 1e-12);
+    let ws = v["wheelsets"].as_array().unwrap();
+    assert_eq!(ws.len(), 4);
+    for w in ws {
+        for key in ["max_abs_y_m", "max_abs_yaw_rad", "final_amplitude_m"] {
+            assert!(w[key].as_f64().unwrap().is_finite(), "{key}");
+        }
+    }
+    // the 25 kN impulse on wheelset 1 moves it laterally
+    assert!(ws[0]["max_abs_y_m"].as_f64().unwrap() > 1e-4);
+    let names: Vec<&str> = v["wheels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["11", "12", "21", "22", "31", "32", "41", "42"]);
+    for w in v["wheels"].as_array().unwrap() {
+        for key in ["max_q_n", "max_y_n", "max_y_over_q"] {
+            assert!(w[key].as_f64().unwrap().is_finite(), "{key}");
+        }
+    }
+}
+
+/// Catches a lateral asymmetry in the composed contact, the frame or the equilibrium (a
+/// centred wagon on perfect straight track drifting), and wheel loads that do not carry
+/// the weight; also that --out writes the histories and the charts.
+#[test]
+fn centred_wagon_stays_centred() {
+    let d = temp_dir("centred");
+    let sc = scenario(&d, "centred.toml", BASE);
+    let out = d.join("out");
+    let o = raildyn()
+        .args(["run", "--json", "--scenario"])
+        .arg(&sc)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let sum = v["static_sum_q_n"].as_f64().unwrap();
+    let weight = v["weight_n"].as_f64().unwrap();
+    assert!(
+        (sum / weight - 1.0).abs() < 1e-3,
+        "ΣQ {sum} vs weight {weight}"
+    );
+    let (header, rows) = csv(&out.join("wheelsets.csv"));
+    assert_eq!(rows.len(), 201);
+    for (k, h) in header.iter().enumerate() {
+        if h.starts_with('y') && h.ends_with("_m") {
+            let m = rows.iter().map(|r| r[k].abs()).fold(0.0, f64::max);
+            assert!(m < 1e-6, "{h}: {m}");
+        }
+    }
+    for f in [
+        "wheels.csv",
+        "friction.csv",
+        "car_body.csv",
+        "wheelset_lateral_displacement.svg",
+        "track-shifting_force.svg",
+        "derailment_quotient.svg",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+}
+
+fn bad(args: &[&str], scenario_text: Option<&str>, needles: &[&str]) {
+    let d = temp_dir("bad");
+    let mut cmd = raildyn();
+    cmd.arg("run").args(args);
+    if let Some(t) = scenario_text {
+        cmd.arg("--scenario").arg(scenario(&d, "bad.toml", t));
+    }
+    let o = cmd.output().unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for n in needles {
+        assert!(err.contains(n), "`{n}` missing in: {err}");
+    }
+}
+
+/// Catches bad input that runs, panics or exits 1 instead of 2 with file, field and reason.
+#[test]
+fn bad_input_names_the_field() {
+    bad(&["--speed", "0"], None, &["--speed"]);
+    bad(&["--speed", "-5"], None, &["--speed"]);
+    bad(&["--duration", "0"], None, &["--duration"]);
+    bad(&["--duration", "1e6"], None, &["--duration"]);
+    bad(
+        &[],
+        Some(&BASE.replace("\"conicity\"", "\"bogus\"")),
+        &["bad.toml", "contact.level", "bogus"],
+    );
+    bad(
+        &[],
+        Some(&BASE.replace("friction = 0.3", "")),
+        &["bad.toml", "contact.friction", "missing"],
+    );
+    bad(
+        &[],
+        Some(&BASE.replace("conicity = 0.2", "")),
+        &["contact.conicity"],
+    );
+    bad(
+        &[],
+        Some(&BASE.replace("speed = 20.0", "speed = -1.0")),
+        &["bad.toml", "speed"],
+    );
+    bad(
+        &[],
+        Some(&BASE.replace("duration = 1.0", "duration = 1e9")),
+        &["bad.toml", "duration"],
+    );
+    bad(
+        &[],
+        Some(&format!("{BASE}\nwarp = 9\n")),
+        &["bad.toml", "warp"],
+    );
+    bad(
+        &[],
+        Some(&BASE.replace("y25_tare", "no_such_wagon")),
+        &["vehicle", "no_such_wagon"],
+    );
+    bad(
+        &[],
+        Some(&format!("{BASE}\n[impulse]\nwheelset = 7\npeak = 1000.0\n")),
+        &["impulse.wheelset"],
+    );
+    // a track file with an unknown section
+    let d = temp_dir("badtrack");
+    std::fs::write(d.join("t.toml"), "[nonsense]\nx = 1\n").unwrap();
+    let sc = scenario(&d, "s.toml", &BASE.replace("\"straight\"", "\"t.toml\""));
+    let o = raildyn()
+        .arg("run")
+        .arg("--scenario")
+        .arg(&sc)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("t.toml"), "{}", stderr(&o));
+}
+
+/// Catches a run that stops early but exits 0, says nothing of where, or loses the
+/// histories computed before the stop: a wall-time bound and a derailment.
+#[test]
+fn failed_runs_exit_1_and_keep_histories() {
+    let d = temp_dir("fail");
+    let sc = scenario(
+        &d,
+        "slow.toml",
+        &BASE
+            .replace("duration = 1.0", "duration = 600.0")
+            .replace("[contact]", "[solver]\nmax_wall_time = 0.02\n\n[contact]"),
+    );
+    let out = d.join("out");
+    let o = raildyn()
+        .args(["run", "--scenario"])
+        .arg(&sc)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("failed at t =") && err.contains("wall-time"),
+        "{err}"
+    );
+    let (_, rows) = csv(&out.join("wheelsets.csv"));
+    assert!(!rows.is_empty());
+    // derailment: a 1 mm derailment shift passed by the 25 kN impulse
+    let sc = scenario(
+        &d,
+        "derail.toml",
+        &format!("{BASE}derailment_shift = 0.001\n\n[impulse]\nwheelset = 1\npeak = 25000.0\n"),
+    );
+    let out = d.join("out_derail");
+    let o = raildyn()
+        .args(["run", "--json", "--scenario"])
+        .arg(&sc)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("derailment: wheelset 1"), "{err}");
+    assert!(err.contains("s = "), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["outcome"], "failed");
+    let t = v["failure"]["t"].as_f64().unwrap();
+    let (_, rows) = csv(&out.join("wheels.csv"));
+    assert!(rows.len() > 2);
+    assert!((rows.last().unwrap()[0] - t).abs() < 1e-9);
+}
