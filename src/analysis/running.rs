@@ -155,23 +155,32 @@ pub fn compose(s: &Scenario) -> Result<ModelFile, InputErrors> {
     Ok(out)
 }
 
-/// Errors of the composed contact set, moved to the scenario's `[contact]` table.
-fn relocate(mut errs: InputErrors, scenario: &str) -> InputErrors {
+/// Errors of the composed contact set and elements (index `own` on: the vehicle's own
+/// `wheel_rail` elements come first), moved to the scenario's `[contact]` table, once each.
+fn relocate(mut errs: InputErrors, scenario: &str, own: usize) -> InputErrors {
     let prefix = format!("wheel_rail_type.{CONTACT_SET}.");
     for e in &mut errs.0 {
-        if let Some(rest) = e.field.strip_prefix(&prefix) {
+        let composed = e
+            .field
+            .strip_prefix("wheel_rail[")
+            .and_then(|r| r.split_once("]."))
+            .and_then(|(k, rest)| (k.parse::<usize>().ok()? >= own).then_some(rest));
+        if let Some(rest) = e.field.strip_prefix(&prefix).or(composed) {
             e.field = format!("contact.{rest}");
             e.file = scenario.to_string();
         }
     }
+    let mut seen = std::collections::BTreeSet::new();
+    errs.0
+        .retain(|e| seen.insert((e.file.clone(), e.field.clone(), e.reason.clone())));
     errs
 }
 
 /// Assemble the scenario's system on track.
 pub fn build(s: &Scenario) -> Result<RunningSystem, InputErrors> {
     let spec = compose(s)?;
-    let mut system =
-        validate::assemble(&spec, &s.vehicle.source).map_err(|e| relocate(e, &s.source))?;
+    let mut system = validate::assemble(&spec, &s.vehicle.source)
+        .map_err(|e| relocate(e, &s.source, s.vehicle.spec.wheel_rail.len()))?;
     system.gravity.y += s.lateral_acceleration;
     let half = spec
         .wheelset
