@@ -101,6 +101,21 @@ fn default_run_gives_the_summary() {
     }
 }
 
+/// Catches an integrator that steps over the 50 ms impulse: at the linear level the
+/// equilibrium is exact, the error estimate zero and the steps would grow past the pulse.
+#[test]
+fn impulse_is_not_stepped_over() {
+    let o = raildyn()
+        .args(["run", "--contact", "linear", "--duration", "0.5", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let y1 = v["wheelsets"][0]["max_abs_y_m"].as_f64().unwrap();
+    assert!(y1 > 1e-4, "wheelset 1 max |y| {y1}");
+    assert!(v["steps"].as_u64().unwrap() > 20);
+}
+
 /// Catches a lateral asymmetry in the composed contact, the frame or the equilibrium (a
 /// centred wagon on perfect straight track drifting), and wheel loads that do not carry
 /// the weight; also that --out writes the histories and the charts.

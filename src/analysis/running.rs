@@ -498,11 +498,10 @@ pub fn run(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<RunResult, Run
         }
         None
     };
-    let run = integrate_monitored(
+    let run = integrate_segments(
         sys,
         &y0,
-        0.0,
-        s.duration,
+        &segment_times(s),
         s.sample_interval,
         &s.ode,
         &mut monitor,
@@ -553,6 +552,78 @@ pub fn run(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<RunResult, Run
         failure,
         histories,
     })
+}
+
+/// Segment boundaries of the integration: 0, the impulse's start and end inside the run,
+/// the duration. A step-size controller at rest (an exact equilibrium gives a zero error
+/// estimate) would otherwise step over a short pulse.
+fn segment_times(s: &Scenario) -> Vec<f64> {
+    let mut t = vec![0.0];
+    if let Some(i) = &s.impulse {
+        for b in [i.start, i.start + i.duration] {
+            if b > *t.last().unwrap_or(&0.0) && b < s.duration {
+                t.push(b);
+            }
+        }
+    }
+    t.push(s.duration);
+    t
+}
+
+/// Integrate over consecutive segments (the solver restarted at each boundary), samples
+/// concatenated (each boundary once), counters summed, the wall-time bound shared.
+fn integrate_segments(
+    sys: &System,
+    y0: &[f64],
+    bounds: &[f64],
+    dt_out: f64,
+    settings: &crate::solver::OdeSettings,
+    monitor: &mut crate::solver::Monitor<'_>,
+) -> crate::solver::Run {
+    let clock = Instant::now();
+    let mut total: Option<crate::solver::Run> = None;
+    let mut y = y0.to_vec();
+    for w in bounds.windows(2) {
+        let mut st = settings.clone();
+        st.max_wall_time = (settings.max_wall_time - clock.elapsed().as_secs_f64()).max(0.0);
+        let mut seg = integrate_monitored(sys, &y, w[0], w[1], dt_out, &st, monitor);
+        if let Outcome::Failed { reason, .. } = &mut seg.outcome {
+            if reason.starts_with("wall-time bound hit") {
+                *reason = format!(
+                    "wall-time bound hit: {} s without reaching the end time",
+                    settings.max_wall_time
+                );
+            }
+        }
+        let failed = !matches!(seg.outcome, Outcome::Completed);
+        if let Some(last) = seg.trajectory.y.last() {
+            y = last.clone();
+        }
+        total = Some(match total {
+            None => seg,
+            Some(mut acc) => {
+                // the segment's first sample is the previous segment's last
+                acc.trajectory
+                    .t
+                    .extend(seg.trajectory.t.iter().skip(1).copied());
+                acc.trajectory
+                    .y
+                    .extend(seg.trajectory.y.into_iter().skip(1));
+                let (a, b) = (&mut acc.info, &seg.info);
+                a.steps += b.steps;
+                a.error_test_failures += b.error_test_failures;
+                a.newton_iterations += b.newton_iterations;
+                a.jacobian_setups += b.jacobian_setups;
+                a.rhs_evaluations += b.rhs_evaluations;
+                acc.outcome = seg.outcome;
+                acc
+            }
+        });
+        if failed {
+            break;
+        }
+    }
+    total.expect("at least one segment")
 }
 
 /// Histories at every sample: wheelsets, wheels, friction elements, car body.
