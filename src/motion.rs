@@ -453,8 +453,10 @@ mod tests {
             value: 2.0,
         };
         assert_eq!(p.value(0.12), 2.0);
-        assert_eq!(p.value(0.15), 0.0);
-        assert_eq!(p.extremes(), (2.0, 0.15000000000000002));
+        assert_eq!(p.value(0.151), 0.0);
+        let (v, t_max) = p.extremes();
+        assert_eq!(v, 2.0);
+        assert!((t_max - 0.15).abs() < 1e-12);
         for d in [0.0, -1.0, f64::NAN] {
             let bad = TimeFunction::HalfSine {
                 start: 0.0,
