@@ -289,3 +289,32 @@ fn failed_runs_exit_1_and_keep_histories() {
     assert!(rows.len() > 2);
     assert!((rows.last().unwrap()[0] - t).abs() < 1e-9);
 }
+
+/// Catches a lateral field or synthesised irregularities that are ignored (the wagon
+/// stays centred) or that make the run fail.
+#[test]
+fn field_and_irregularities_move_the_wagon() {
+    let d = temp_dir("field");
+    let text = BASE.replace("duration = 1.0", "duration = 0.3");
+    let run = |name: &str, extra: &str| -> serde_json::Value {
+        let sc = scenario(&d, name, &format!("{text}{extra}"));
+        let o = raildyn()
+            .args(["run", "--json", "--scenario"])
+            .arg(&sc)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", stderr(&o));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let v = run("field.toml", "\n[field]\nlateral_acceleration = 1.0\n");
+    let y = v["wheelsets"][0]["max_abs_y_m"].as_f64().unwrap();
+    assert!(y > 1e-4, "lateral field: max |y| {y}");
+    let w = v["weight_n"].as_f64().unwrap();
+    assert!((v["static_sum_q_n"].as_f64().unwrap() / w - 1.0).abs() < 1e-3);
+    let v = run(
+        "irr.toml",
+        "\n[irregularities.synthesis]\nspectrum = \"erri_b176_high\"\nseed = 7\ns_start = -20.0\nlength = 60.0\n",
+    );
+    let y = v["wheelsets"][0]["max_abs_y_m"].as_f64().unwrap();
+    assert!(y > 1e-5, "irregular track: max |y| {y}");
+}

@@ -345,7 +345,7 @@ pub struct RunResult {
     pub wheels: Vec<WheelSummary>,
     /// Sum of the wheel loads at the equilibrium [N].
     pub static_sum_q_n: f64,
-    /// Vehicle weight (mass × |field acceleration|) [N].
+    /// Vehicle weight (mass × vertical field acceleration) [N].
     pub weight_n: f64,
     /// Accepted integrator steps.
     pub steps: usize,
@@ -458,8 +458,23 @@ fn equilibrium(sys: &System) -> Result<Equilibrium, SolveError> {
 pub fn run(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<RunResult, RunError> {
     let rs = build(s)?;
     let sys = &rs.system;
-    let (y0, equilibrium, equilibrium_note, solved) =
-        equilibrium(sys).map_err(RunError::Equilibrium)?;
+    let (y0, equilibrium, equilibrium_note, solved) = match equilibrium(sys) {
+        Ok(e) => e,
+        Err(e) if s.lateral_acceleration != 0.0 => {
+            // the steady lateral force wants steady yaw angles (lateral creep) that the
+            // static iteration may not find: start from the field-free equilibrium
+            let mut free = sys.clone();
+            free.gravity.y -= s.lateral_acceleration;
+            let (y, info, note, solved) = equilibrium(&free).map_err(RunError::Equilibrium)?;
+            let note = format!(
+                "no equilibrium under the lateral field ({}): started from the field-free equilibrium{}; the integration takes the field up",
+                e.reason,
+                note.map(|n| format!(" ({n})")).unwrap_or_default()
+            );
+            (y, info, Some(note), solved)
+        }
+        Err(e) => return Err(RunError::Equilibrium(e)),
+    };
     // the wheel loads of the system whose equilibrium was solved
     let mut ws = Workspace::new(&solved);
     let mut dy = vec![0.0; sys.n_states()];
@@ -472,7 +487,7 @@ pub fn run(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<RunResult, Run
             v[3] + v[5]
         })
         .sum();
-    let weight_n = sys.total_mass() * sys.gravity.norm();
+    let weight_n = -sys.total_mass() * sys.gravity.z;
     let run_track = sys.track.clone().expect("track set by build");
     let s_at = |t: f64| run_track.frame(t).s;
     let clock = Instant::now();
