@@ -311,9 +311,10 @@ fn field_and_irregularities_move_the_wagon() {
     assert!(y > 1e-4, "lateral field: max |y| {y}");
     let w = v["weight_n"].as_f64().unwrap();
     assert!((v["static_sum_q_n"].as_f64().unwrap() / w - 1.0).abs() < 1e-3);
+    // the irregularities start just ahead of wheelset 1 (x = 5.5 m) and fade in over 2 m
     let v = run(
         "irr.toml",
-        "\n[irregularities.synthesis]\nspectrum = \"erri_b176_high\"\nseed = 7\ns_start = -20.0\nlength = 60.0\n",
+        "\n[irregularities.synthesis]\nspectrum = \"erri_b176_high\"\nseed = 7\ns_start = 5.6\nlength = 60.0\nfade_in = 2.0\n",
     );
     let y = v["wheelsets"][0]["max_abs_y_m"].as_f64().unwrap();
     assert!(y > 1e-5, "irregular track: max |y| {y}");
