@@ -3,6 +3,7 @@
 pub mod axlebox;
 pub mod eigen;
 pub mod post;
+pub mod running;
 pub mod slant;
 pub mod stability;
 pub mod statics;
