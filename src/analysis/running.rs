@@ -9,6 +9,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::analysis::track_statics::{at_rest, equilibrium_on_track};
 use crate::bodies::BodyId;
 use crate::elements::ElementId;
 use crate::error::{InputError, InputErrors};
@@ -17,7 +18,7 @@ use crate::model::validate;
 use crate::motion::TimeFunction;
 use crate::scenario::{ImpulseShape, Scenario};
 use crate::solver::{
-    integrate_monitored, solve_static, Outcome, SolveError, SolveInfo, StaticInfo, StaticSettings,
+    integrate_monitored, Outcome, SolveError, SolveInfo, StaticInfo, StaticSettings,
 };
 use crate::system::{System, Workspace};
 use crate::track::run::TrackRun;
@@ -51,7 +52,10 @@ pub struct RunningSystem {
     pub car_body: Option<(String, BodyId)>,
 }
 
-/// Compose the scenario's contact and impulse onto the vehicle's model data.
+/// Longitudinal frequency of the drawbar that holds the vehicle at the frame's speed [Hz].
+pub const DRAWBAR_FREQUENCY_HZ: f64 = 0.5;
+
+/// Compose the scenario's contact, the drawbar and the impulse onto the vehicle's model data.
 pub fn compose(s: &Scenario) -> Result<ModelFile, InputErrors> {
     let spec = &s.vehicle.spec;
     let src = &s.vehicle.source;
@@ -104,6 +108,37 @@ pub fn compose(s: &Scenario) -> Result<ModelFile, InputErrors> {
                 InputErrors(vec![InputError::new(&s.source, "contact", e.to_string())])
             })?;
         out.wheel_rail.push(e);
+    }
+    if let Some(b) = spec.body.iter().max_by(|a, b| a.mass.total_cmp(&b.mass)) {
+        // The train's drawbar: a soft longitudinal spring from the heaviest body to the
+        // track frame (0.5 Hz, 70 % of critical damping for that body alone), so that the
+        // vehicle keeps the frame's speed (docs/running.md §2).
+        let m = b.mass;
+        let w0 = 2.0 * std::f64::consts::PI * DRAWBAR_FREQUENCY_HZ;
+        let mut t = toml::Table::new();
+        t.insert("name".into(), "drawbar".into());
+        t.insert("i".into(), b.name.clone().into());
+        t.insert("j".into(), "ground".into());
+        t.insert(
+            "point".into(),
+            toml::Value::Array(b.position.iter().map(|&v| v.into()).collect()),
+        );
+        t.insert(
+            "stiffness".into(),
+            toml::Value::Array(vec![(m * w0 * w0).into(), 0.0.into(), 0.0.into()]),
+        );
+        t.insert(
+            "damping".into(),
+            toml::Value::Array(vec![(2.0 * 0.7 * m * w0).into(), 0.0.into(), 0.0.into()]),
+        );
+        let e = toml::Value::Table(t)
+            .try_into()
+            .map_err(|e: toml::de::Error| {
+                InputErrors(vec![InputError::new(&s.source, "drawbar", e.to_string())])
+            })?;
+        if !spec.bushing.iter().any(|x| x.name == "drawbar") {
+            out.bushing.push(e);
+        }
     }
     if let Some(i) = &s.impulse {
         let Some(w) = spec.wheelset.iter().find(|w| w.index == i.wheelset) else {
@@ -409,49 +444,15 @@ fn wheel_signals(rs: &RunningSystem, ws: &Workspace, w: &RunWheelset) -> [f64; 1
     ]
 }
 
-/// Quasi-static equilibrium at t = 0 with the frame moving. The saturated spin creep
-/// forces of a conical contact (spin creepage sin δ₀/r₀ on each wheel) can keep the
-/// pseudo-transient Newton iteration from descending at the design position; it is then
-/// solved first without spin and again with it from there. If that fails too, the
-/// spin-free equilibrium is the start and the note says so (the integration settles it).
+/// Quasi-static equilibrium at t = 0: solved with the track frame at rest, so that no
+/// creep acts ([`crate::analysis::track_statics`]: a static solve cannot adjust the spin
+/// perturbation that balances the creep forces at speed); the wheelsets' spin settles in
+/// the first milliseconds of the run.
 type Equilibrium = (Vec<f64>, StaticInfo, Option<String>, System);
 
 fn equilibrium(sys: &System) -> Result<Equilibrium, SolveError> {
-    let st = StaticSettings::default();
-    let design = sys.initial_state();
-    let first = match solve_static(sys, &design, 0.0, &st) {
-        Ok((y, info)) => return Ok((y, info, None, sys.clone())),
-        Err(e) => e,
-    };
-    let mut no_spin = sys.clone();
-    let mut changed = false;
-    for e in &mut no_spin.elements {
-        if let crate::elements::Element::WheelRail(w) = &mut e.element {
-            changed |= w.spin;
-            w.spin = false;
-        }
-    }
-    if !changed {
-        return Err(first);
-    }
-    let (y1, info1) = solve_static(&no_spin, &design, 0.0, &st)?;
-    match solve_static(sys, &y1, 0.0, &st) {
-        Ok((y, info)) => Ok((
-            y,
-            info,
-            Some("equilibrium reached in two stages (without, then with the spin creep)".into()),
-            sys.clone(),
-        )),
-        Err(e) => Ok((
-            y1,
-            info1,
-            Some(format!(
-                "equilibrium without the spin creep forces (with them: {}); the integration settles them",
-                e.reason
-            )),
-            no_spin,
-        )),
-    }
+    let (y, info) = equilibrium_on_track(sys, &StaticSettings::default())?;
+    Ok((y, info, None, at_rest(sys)))
 }
 
 /// Run the scenario; `progress` gets the simulated time after every step.
@@ -554,8 +555,8 @@ pub fn run(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<RunResult, Run
         equilibrium,
         equilibrium_note,
         wall_s,
-        real_time_factor: if reached > 0.0 {
-            wall_s / reached
+        real_time_factor: if wall_s > 0.0 {
+            reached / wall_s
         } else {
             f64::INFINITY
         },

@@ -28,7 +28,13 @@ pub fn equilibrium_on_track(
 ) -> Result<(Vec<f64>, StaticInfo), SolveError> {
     let mut guess = system.initial_state();
     seat_on_rails(system, &mut guess, SEAT_DEPTH);
-    let at_rest = match &system.track {
+    solve_static(&at_rest(system), &guess, 0.0, settings)
+}
+
+/// A copy of `system` with its track frame at rest (V = 0: no creep), for the static
+/// solve and for evaluating static loads.
+pub fn at_rest(system: &System) -> System {
+    match &system.track {
         Some(run) => {
             let mut s = system.clone();
             let mut r = (**run).clone();
@@ -37,6 +43,5 @@ pub fn equilibrium_on_track(
             s
         }
         None => system.clone(),
-    };
-    solve_static(&at_rest, &guess, 0.0, settings)
+    }
 }
