@@ -319,3 +319,56 @@ fn field_and_irregularities_move_the_wagon() {
     let y = v["wheelsets"][0]["max_abs_y_m"].as_f64().unwrap();
     assert!(y > 1e-5, "irregular track: max |y| {y}");
 }
+
+/// Catches an eigen command that does not linearise the running system or misreports:
+/// the tare wagon without friction (conicity 0.2) has a linear critical speed inside
+/// 2–20 m/s, its hunting mode is unstable above it and stable below it, and bad ranges
+/// are input errors (exit 2).
+#[test]
+fn eigen_reports_modes_and_a_critical_speed() {
+    let out = raildyn()
+        .args([
+            "eigen",
+            "--friction",
+            "removed",
+            "--critical",
+            "2",
+            "20",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let vc = j["critical_speed"]["speed_m_s"]
+        .as_f64()
+        .expect("a critical speed");
+    assert!(vc > 2.0 && vc < 20.0, "{vc}");
+    assert!(j["modes"].as_array().unwrap().len() > 10);
+    for (v, unstable) in [(vc - 1.0, false), (vc + 1.0, true)] {
+        let out = raildyn()
+            .args([
+                "eigen",
+                "--friction",
+                "removed",
+                "--speed",
+                &v.to_string(),
+                "--json",
+            ])
+            .output()
+            .unwrap();
+        let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let re = j["hunting"]["real"].as_f64().unwrap();
+        assert_eq!(re > 0.0, unstable, "Re {re} at {v} m/s (V_c {vc})");
+    }
+    let bad = raildyn()
+        .args(["eigen", "--critical", "20", "5"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--critical"));
+}

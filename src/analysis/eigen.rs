@@ -23,6 +23,8 @@ pub struct Mode {
     /// The coordinates that dominate the mode's eigenvector (name, share of the position
     /// part of |v|², largest first; shares ≥ 5 %).
     pub dominant: Vec<(String, f64)>,
+    /// Share of the wheelsets' lateral and yaw coordinates in the position part of |v|² [-].
+    pub wheelset_share: f64,
 }
 
 /// Names of the body coordinates, in state order (`body.x`, `body.y`, … `body.yaw`).
@@ -100,6 +102,11 @@ pub fn modes(system: &System, a: &DMatrix<f64>) -> Result<Vec<Mode>, EigenError>
                 s.1 /= total;
             }
         }
+        let wheelset_share = shares
+            .iter()
+            .filter(|(n, _)| n.contains("wheelset") && (n.ends_with(".y") || n.ends_with(".yaw")))
+            .map(|s| s.1)
+            .sum();
         shares.retain(|s| s.1 >= 0.05);
         shares.sort_by(|a, b| b.1.total_cmp(&a.1));
         let mag = l.re.hypot(l.im);
@@ -109,19 +116,21 @@ pub fn modes(system: &System, a: &DMatrix<f64>) -> Result<Vec<Mode>, EigenError>
             frequency_hz: l.im / (2.0 * std::f64::consts::PI),
             damping_ratio: if mag > 0.0 { -l.re / mag } else { 0.0 },
             dominant: shares,
+            wheelset_share,
         });
     }
     out.sort_by(|a, b| b.real.total_cmp(&a.real));
     Ok(out)
 }
 
-/// True for an oscillatory mode (Im λ > `min_imag`) dominated by the lateral or yaw
-/// motion of a body whose name contains `wheelset` (a hunting mode).
+/// Smallest share of the wheelsets' lateral and yaw motion in a hunting mode [-].
+pub const HUNTING_SHARE: f64 = 0.2;
+
+/// True for an oscillatory mode (Im λ > `min_imag`) in which the lateral and yaw motion of
+/// the bodies named `wheelset…` carries at least [`HUNTING_SHARE`] (a hunting mode: of the
+/// wheelsets alone, or of a bogie with its wheelsets).
 pub fn is_hunting(mode: &Mode, min_imag: f64) -> bool {
-    mode.imag > min_imag
-        && mode.dominant.first().is_some_and(|(name, _)| {
-            name.contains("wheelset") && (name.ends_with(".y") || name.ends_with(".yaw"))
-        })
+    mode.imag > min_imag && mode.wheelset_share >= HUNTING_SHARE
 }
 
 /// The least-damped hunting mode (largest real part), if any.
@@ -130,4 +139,93 @@ pub fn least_damped_hunting(modes: &[Mode]) -> Option<&Mode> {
         .iter()
         .filter(|m| is_hunting(m, 0.1))
         .max_by(|a, b| a.real.total_cmp(&b.real))
+}
+
+/// How the friction elements enter the linearisation (the study's "Linear" column has
+/// them removed).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionTreatment {
+    /// Linearised as they are: the regularised law at rest is a viscous damper of slope χ.
+    Viscous,
+    /// Removed: every friction coefficient set to zero (friction surfaces, friction
+    /// springs, the Lenoir axle boxes' faces).
+    Removed,
+}
+
+/// Set every friction coefficient of `system` to zero.
+pub fn remove_friction(system: &mut System) {
+    use crate::elements::Element;
+    for e in &mut system.elements {
+        match &mut e.element {
+            Element::FrictionSurface(f) => f.law.mu = 0.0,
+            Element::FrictionSpring(f) => f.law.mu = 0.0,
+            Element::AxleboxLenoir(a) => a.friction.mu = 0.0,
+            _ => {}
+        }
+    }
+}
+
+/// Settling time before the linearisation: the run without impulse reaches its steady
+/// state (the wheelsets' spin perturbations balance the creep forces) [s].
+pub const SETTLE_TIME: f64 = 1.0;
+
+/// Modes of a scenario's vehicle on straight track at its speed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EigenResult {
+    /// Speed [m/s].
+    pub speed_m_s: f64,
+    /// Friction treatment.
+    pub friction: FrictionTreatment,
+    /// Number of states.
+    pub states: usize,
+    /// Modes, least damped first.
+    pub modes: Vec<Mode>,
+    /// The least-damped hunting mode, if one was identified.
+    pub hunting: Option<Mode>,
+}
+
+/// Eigen analysis of a scenario at its (constant) speed: the vehicle brought to its
+/// equilibrium, settled for [`SETTLE_TIME`] without impulse, then linearised.
+pub fn scenario_modes(
+    s: &crate::scenario::Scenario,
+    friction: FrictionTreatment,
+) -> Result<EigenResult, String> {
+    let mut s = s.clone();
+    s.impulse = None;
+    let rs = crate::analysis::running::build(&s).map_err(|e| e.to_string())?;
+    let mut sys = rs.system;
+    if friction == FrictionTreatment::Removed {
+        remove_friction(&mut sys);
+    }
+    let (y0, _) = crate::analysis::track_statics::equilibrium_on_track(
+        &sys,
+        &crate::solver::StaticSettings::default(),
+    )
+    .map_err(|e| e.to_string())?;
+    let run = crate::solver::integrate(
+        &sys,
+        &y0,
+        0.0,
+        SETTLE_TIME,
+        SETTLE_TIME,
+        &s.ode,
+        &mut |_| {},
+    );
+    let y = run
+        .trajectory
+        .last()
+        .filter(|_| matches!(run.outcome, crate::solver::Outcome::Completed))
+        .ok_or_else(|| format!("settling run failed: {:?}", run.outcome))?
+        .to_vec();
+    let a = linearise(&sys, SETTLE_TIME, &y);
+    let modes = modes(&sys, &a).map_err(|e| e.to_string())?;
+    let hunting = least_damped_hunting(&modes).cloned();
+    Ok(EigenResult {
+        speed_m_s: s.initial_speed(),
+        friction,
+        states: a.nrows(),
+        modes,
+        hunting,
+    })
 }

@@ -11,6 +11,7 @@ use clap::{Parser, Subcommand};
 mod axlebox;
 mod conicity;
 mod creep;
+mod eigen;
 mod progress;
 mod report;
 mod run;
@@ -40,6 +41,8 @@ pub enum Command {
     Slant(slant::Args),
     /// Run a vehicle on track from a scenario: histories, Q, Y, Y/Q, derailment stop.
     Run(run::Args),
+    /// Eigenvalues of the vehicle on straight track at a speed; the linear critical speed.
+    Eigen(eigen::Args),
     /// Equivalent conicity (EN 15302) of a wheel/rail profile pair, with Δr(y) tables.
     Conicity(conicity::Args),
     /// Creep forces of one contact ellipse (Kalker linear, FASTSIM, saturation laws).
@@ -73,6 +76,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Static(a) => statics::run_cmd(a),
         Command::Slant(a) => slant::run_cmd(a),
         Command::Run(a) => run::run_cmd(a),
+        Command::Eigen(a) => eigen::run_cmd(a),
         Command::Conicity(a) => conicity::run(a),
         Command::Creep(a) => creep::run(a),
     }
