@@ -28,20 +28,30 @@ fn bench(c: &mut Criterion) {
     let levels = ["linear", "conicity", "profile"];
     let mut g = c.benchmark_group("wagon_on_track_rhs");
     for level in levels {
-        let s = scenario::parse(&scenario_text(level, 10.0), &Source::Embedded("bench".into())).unwrap_or_else(|e| panic!("{e}"));
+        let s = scenario::parse(
+            &scenario_text(level, 10.0),
+            &Source::Embedded("bench".into()),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
         let rs = build(&s).unwrap_or_else(|e| panic!("{e}"));
         let sys = rs.system;
         let mut y = sys.initial_state();
         raildyn::elements::wheel_rail::seat_on_rails(&sys, &mut y, 5e-5);
         let mut ws = Workspace::new(&sys);
         let mut dy = vec![0.0; y.len()];
-        g.bench_function(level, |b| b.iter(|| sys.rhs_into(0.3, black_box(&y), &mut ws, &mut dy)));
+        g.bench_function(level, |b| {
+            b.iter(|| sys.rhs_into(0.3, black_box(&y), &mut ws, &mut dy))
+        });
     }
     g.finish();
     let mut g = c.benchmark_group("wagon_10s_run_20ms_irregular");
     g.sample_size(10);
     for level in levels {
-        let s = scenario::parse(&scenario_text(level, 10.0), &Source::Embedded("bench".into())).unwrap_or_else(|e| panic!("{e}"));
+        let s = scenario::parse(
+            &scenario_text(level, 10.0),
+            &Source::Embedded("bench".into()),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
         g.bench_function(level, |b| {
             b.iter(|| {
                 let r = run(&s, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));

@@ -1,0 +1,70 @@
+//! Convergence (issue 8 §4): a 100× tighter tolerance changes every figure of a
+//! post-impulse run of the wagon and of a curve run by less than 1 %.
+
+use raildyn::analysis::running::run;
+use raildyn::model::compose::Source;
+use raildyn::scenario;
+
+fn figures(text: &str, tight: bool) -> Vec<(String, f64)> {
+    let mut s = scenario::parse(text, &Source::Embedded("convergence".into()))
+        .unwrap_or_else(|e| panic!("{e}"));
+    if tight {
+        s.ode.rtol /= 100.0;
+        s.ode.atol_position /= 100.0;
+        s.ode.atol_velocity /= 100.0;
+    }
+    let r = run(&s, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    assert!(r.failure.is_none(), "{:?}", r.failure);
+    let mut f = Vec::new();
+    for w in &r.wheelsets {
+        f.push((format!("wheelset {} max |y|", w.index), w.max_abs_y_m));
+        f.push((format!("wheelset {} max |yaw|", w.index), w.max_abs_yaw_rad));
+        f.push((format!("wheelset {} max |ΣY|", w.index), w.max_abs_sum_y_n));
+    }
+    for w in &r.wheels {
+        f.push((format!("wheel {} max Q", w.name), w.max_q_n));
+        f.push((format!("wheel {} max |Y|", w.name), w.max_y_n));
+    }
+    f
+}
+
+fn check(text: &str) {
+    let (a, b) = (figures(text, false), figures(text, true));
+    let mut worst = (String::new(), 0.0f64);
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        let d = (x - y).abs() / y.abs().max(1e-12);
+        if d > worst.1 {
+            worst = (name.clone(), d);
+        }
+    }
+    eprintln!(
+        "largest change under a 100× tighter tolerance: {} {:.3e}",
+        worst.0, worst.1
+    );
+    assert!(
+        worst.1 < 0.01,
+        "{} changed by {:.2} %",
+        worst.0,
+        100.0 * worst.1
+    );
+}
+
+/// Catches results that depend on the tolerance: the tare wagon after the 25 kN impulse.
+#[test]
+fn post_impulse_run_converges() {
+    check(
+        "name = \"post-impulse\"\nvehicle = \"y25_tare\"\ntrack = \"straight\"\nspeed = 20.0\nduration = 1.0\n\
+         [contact]\nlevel = \"conicity\"\nconicity = 0.2\nfriction = 0.3\ncreep_law = \"polach\"\n\
+         [impulse]\nwheelset = 1\npeak = 25000.0\nduration = 0.05\nstart = 0.1\n",
+    );
+}
+
+/// Catches curving results that depend on the tolerance: the tare wagon entering the
+/// R = 400 m curve (straight, 40 m clothoid, circle) at anc ≈ 0.6 m/s².
+#[test]
+fn curve_run_converges() {
+    check(
+        "name = \"curve\"\nvehicle = \"y25_tare\"\ntrack = \"curve_r400\"\nstart = 40.0\nspeed = 15.5\nduration = 4.0\n\
+         [contact]\nlevel = \"conicity\"\nconicity = 0.2\nfriction = 0.3\ncreep_law = \"polach\"\n",
+    );
+}
