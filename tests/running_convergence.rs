@@ -68,3 +68,54 @@ fn curve_run_converges() {
          [contact]\nlevel = \"conicity\"\nconicity = 0.2\nfriction = 0.3\ncreep_law = \"polach\"\n",
     );
 }
+
+/// Catches an asymmetry of the vehicle on track (a sign in the frame's curvature terms, a
+/// left/right mix-up of the wheel signals): the tare wagon in a left and in the mirrored
+/// right R = 400 m curve gives mirror-image wheelset displacements and yaw angles, and the
+/// wheel loads swap sides.
+#[test]
+fn left_and_right_curves_mirror() {
+    let text = "name = \"curve\"\nvehicle = \"y25_tare\"\ntrack = \"curve_r400\"\nstart = 40.0\nspeed = 15.5\nduration = 4.0\n\
+                [contact]\nlevel = \"conicity\"\nconicity = 0.2\nfriction = 0.3\ncreep_law = \"polach\"\n";
+    let left = scenario::parse(text, &Source::Embedded("left".into())).unwrap();
+    let mut right = left.clone();
+    right.geometry = right.geometry.mirrored();
+    let (a, b) = (
+        run(&left, &mut |_| {}).unwrap(),
+        run(&right, &mut |_| {}).unwrap(),
+    );
+    let ya = a.history("wheelsets").unwrap();
+    let yb = b.history("wheelsets").unwrap();
+    let mut worst = 0.0f64;
+    let mut scale = 0.0f64;
+    for (k, name) in ya.columns.iter().enumerate() {
+        if !(name.contains("_y_") || name.contains("yaw")) {
+            continue;
+        }
+        for (p, q) in ya.column(k).iter().zip(yb.column(k)) {
+            worst = worst.max((p + q).abs());
+            scale = scale.max(p.abs());
+        }
+    }
+    eprintln!("mirror: largest |left + right| {worst:.3e} against largest |left| {scale:.3e}");
+    assert!(scale > 1e-4, "the wagon must move in the curve");
+    assert!(
+        worst < 1e-6 * scale.max(1.0) + 1e-3 * scale,
+        "mirror mismatch {worst} vs {scale}"
+    );
+    for wa in &a.wheels {
+        let partner = b
+            .wheels
+            .iter()
+            .find(|w| w.name[..1] == wa.name[..1] && w.name != wa.name)
+            .unwrap();
+        assert!(
+            (wa.max_q_n / partner.max_q_n - 1.0).abs() < 1e-3,
+            "{} {} vs {} {}",
+            wa.name,
+            wa.max_q_n,
+            partner.name,
+            partner.max_q_n
+        );
+    }
+}
