@@ -126,3 +126,55 @@ proptest! {
         let _ = raildyn::model::parse(&mutated, name);
     }
 }
+
+const SCENARIO: &str = include_str!("../scenarios/y25_tare_straight.toml");
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 150, .. ProptestConfig::default() })]
+
+    /// Catches a scenario parser or composition that panics on a corrupted scenario: the
+    /// embedded tare scenario with a random byte range replaced by random text, parsed and,
+    /// when it parses, composed and assembled onto the vehicle (no run).
+    #[test]
+    fn scenario_parse_and_build_never_panic(at in 0.0..1.0_f64, len in 0usize..30, junk in "\\PC{0,12}") {
+        let mut start = ((SCENARIO.len() as f64) * at) as usize;
+        while !SCENARIO.is_char_boundary(start) { start -= 1; }
+        let mut end = (start + len).min(SCENARIO.len());
+        while !SCENARIO.is_char_boundary(end) { end -= 1; }
+        let mutated = format!("{}{}{}", &SCENARIO[..start], junk, &SCENARIO[end..]);
+        let src = raildyn::model::compose::Source::Embedded("fuzz".into());
+        if let Ok(s) = raildyn::scenario::parse(&mutated, &src) {
+            if s.validate().is_ok() {
+                let _ = raildyn::analysis::running::build(&s);
+            }
+        }
+    }
+
+    /// Catches contact parameters that reach the element unchecked: odd numbers in the
+    /// scenario's contact fields give a built system or an input error, never a panic.
+    #[test]
+    fn scenario_contact_numbers_are_checked(field in 0usize..6, v in odd_f64()) {
+        let names = ["conicity", "friction", "rolling_radius", "contact_half_spacing", "flange_clearance", "normal_damping"];
+        // conicity and friction are already set: those cases test the duplicate-key error
+        let text = SCENARIO.replacen("[contact]\n", &format!("[contact]\n{} = {}\n", names[field], toml_number(v)), 1);
+        let src = raildyn::model::compose::Source::Embedded("fuzz".into());
+        if let Ok(s) = raildyn::scenario::parse(&text, &src) {
+            let _ = raildyn::analysis::running::build(&s);
+        }
+    }
+}
+
+/// A TOML spelling of any f64 (nan, inf included).
+fn toml_number(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        if v > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        }
+    } else {
+        format!("{v:e}")
+    }
+}
