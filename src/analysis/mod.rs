@@ -1,6 +1,7 @@
 //! Analyses: each turns a model (and settings) into plain-data results.
 
 pub mod axlebox;
+pub mod curving;
 pub mod eigen;
 pub mod post;
 pub mod running;

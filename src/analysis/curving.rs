@@ -1,0 +1,205 @@
+//! Curving runs (issue 10, first part): the vehicle through a non-canted curve at the
+//! speed of a given uncompensated lateral acceleration, with the EN 14363 quantities
+//! evaluated from the run's histories (`docs/curving.md`).
+
+use serde::Serialize;
+
+use super::running::{run, RunResult};
+use super::stability::prudhomme_limit;
+use crate::scenario::Scenario;
+use crate::track::frame::SpeedProfile;
+use crate::track::geometry::TrackGeometry;
+
+/// Largest sliding mean of v(s) over windows of `window` metres (EN 14363's 2 m mean of
+/// Y/Q and ΣY); trapezoidal weights; NaN when the run is shorter than one window.
+pub fn sliding_mean_max(s: &[f64], v: &[f64], window: f64) -> f64 {
+    let n = s.len().min(v.len());
+    if n < 2 || s[n - 1] - s[0] < window {
+        return f64::NAN;
+    }
+    let mut cum = vec![0.0; n];
+    for k in 1..n {
+        cum[k] = cum[k - 1] + 0.5 * (v[k] + v[k - 1]) * (s[k] - s[k - 1]);
+    }
+    let (mut best, mut a) = (f64::NEG_INFINITY, 0usize);
+    for b in 1..n {
+        while a + 1 < b && s[b] - s[a + 1] >= window {
+            a += 1;
+        }
+        let len = s[b] - s[a];
+        if len >= window {
+            best = best.max((cum[b] - cum[a]) / len);
+        }
+    }
+    best
+}
+
+/// The circular part of a track: (start, end) of the longest constant-curvature section
+/// with non-zero curvature, and its curvature.
+pub fn circular_part(g: &TrackGeometry) -> Option<(f64, f64, f64)> {
+    g.sections()
+        .iter()
+        .filter(|s| s.curvature_start != 0.0 && s.curvature_start == s.curvature_end)
+        .max_by(|a, b| a.length.total_cmp(&b.length))
+        .map(|s| (s.s_start, s.s_start + s.length, s.curvature_start))
+}
+
+/// Curving figures of one wheel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WheelCurving {
+    /// Label "ij" (wheelset i, side 1 right / 2 left).
+    pub name: String,
+    /// Largest Y/Q with Y toward the wheel's field side (the flange-climbing direction).
+    pub max_y_over_q: f64,
+    /// Largest 2 m sliding mean of that Y/Q.
+    pub max_y_over_q_2m: f64,
+    /// Largest Q [N].
+    pub max_q_n: f64,
+    /// Largest outward Y [N].
+    pub max_y_n: f64,
+    /// Largest flange force [N].
+    pub max_flange_n: f64,
+}
+
+/// Curving figures of one wheelset.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WheelsetCurving {
+    /// Wheelset number.
+    pub index: u32,
+    /// Static axle load P [N].
+    pub axle_load_n: f64,
+    /// Largest |ΣY| [N].
+    pub max_sum_y_n: f64,
+    /// Largest 2 m sliding mean of |ΣY| [N].
+    pub max_sum_y_2m_n: f64,
+    /// Prud'homme limit 0.85·(10 kN + P/3) [N].
+    pub prudhomme_n: f64,
+    /// Yaw relative to the track in the middle of the circular part [rad].
+    pub yaw_mid_rad: f64,
+    /// Largest |yaw| over the run [rad].
+    pub yaw_peak_rad: f64,
+    /// Lateral displacement relative to the track in the middle of the circle [m].
+    pub y_mid_m: f64,
+}
+
+/// One curving run.
+#[derive(Debug, Clone, Serialize)]
+pub struct CurvingResult {
+    /// Radius [m] (positive; the direction is the track's).
+    pub radius_m: f64,
+    /// Speed [m/s].
+    pub speed_m_s: f64,
+    /// Uncompensated lateral acceleration V²/R [m/s²].
+    pub anc_m_s2: f64,
+    /// Ψ0 = a/R, a the half wheelbase: the yaw of a wheelset held rigidly in its bogie [rad].
+    pub psi0_rad: f64,
+    /// Wheels.
+    pub wheels: Vec<WheelCurving>,
+    /// Wheelsets.
+    pub wheelsets: Vec<WheelsetCurving>,
+    /// The run itself (histories, solver counters).
+    #[serde(skip)]
+    pub run: RunResult,
+}
+
+/// Run `base` (vehicle, contact; its track and speed replaced) through `track` at
+/// V = √(anc·R), from s = 0 until the vehicle's reference point is in the middle of the
+/// circular part; `half_wheelbase` gives Ψ0 = a/R.
+pub fn curving_run(
+    base: &Scenario,
+    track: TrackGeometry,
+    track_name: &str,
+    anc: f64,
+    half_wheelbase: f64,
+) -> Result<CurvingResult, String> {
+    let (c0, c1, kappa) = circular_part(&track).ok_or("the track has no circular part")?;
+    let radius = 1.0 / kappa.abs();
+    let speed = (anc * radius).sqrt();
+    let mut s = base.clone();
+    s.geometry = track;
+    s.track_name = track_name.to_string();
+    s.irregularities = None;
+    s.impulse = None;
+    s.start = 0.0;
+    s.speed = SpeedProfile::Constant { speed };
+    let s_mid = 0.5 * (c0 + c1);
+    s.duration = s_mid / speed;
+    let r = run(&s, &mut |_| {}).map_err(|e| e.to_string())?;
+    if let Some(f) = &r.failure {
+        return Err(format!(
+            "the run failed at t = {:.3} s, s = {:.1} m: {}",
+            f.t, f.s, f.reason
+        ));
+    }
+    let hw = r.history("wheels").ok_or("no wheel history")?;
+    let hs = r.history("wheelsets").ok_or("no wheelset history")?;
+    let s_col = hw.column(1);
+    let col = |h: &super::running::History, name: &str| h.index(name).map(|k| h.column(k));
+    // static axle loads: the t = 0 wheel loads scaled to the static sum
+    let mut p0 = Vec::new();
+    for w in &r.wheelsets {
+        let q = |j: u32| {
+            col(hw, &format!("q{}{j}_n", w.index))
+                .and_then(|c| c.first().copied())
+                .unwrap_or(0.0)
+        };
+        p0.push(q(1) + q(2));
+    }
+    let total: f64 = p0.iter().sum();
+    let scale = if total > 0.0 {
+        r.static_sum_q_n / total
+    } else {
+        1.0
+    };
+    let mut wheels = Vec::new();
+    let mut wheelsets = Vec::new();
+    for (k, w) in r.wheelsets.iter().enumerate() {
+        let i = w.index;
+        for (j, sign) in [(1u32, -1.0), (2u32, 1.0)] {
+            let q = col(hw, &format!("q{i}{j}_n")).unwrap_or_default();
+            let y = col(hw, &format!("y{i}{j}_n")).unwrap_or_default();
+            let fl = col(hw, &format!("flange{i}{j}_n")).unwrap_or_default();
+            let y_out: Vec<f64> = y.iter().map(|v| sign * v).collect();
+            let ratio: Vec<f64> = y_out
+                .iter()
+                .zip(&q)
+                .map(|(y, q)| if *q > 0.0 { y / q } else { 0.0 })
+                .collect();
+            wheels.push(WheelCurving {
+                name: format!("{i}{j}"),
+                max_y_over_q: ratio.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                max_y_over_q_2m: sliding_mean_max(&s_col, &ratio, 2.0),
+                max_q_n: q.iter().copied().fold(0.0, f64::max),
+                max_y_n: y_out.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                max_flange_n: fl.iter().copied().fold(0.0, f64::max),
+            });
+        }
+        let sum_y: Vec<f64> = col(hs, &format!("sum_y{i}_n"))
+            .unwrap_or_default()
+            .iter()
+            .map(|v| v.abs())
+            .collect();
+        let yaw = col(hs, &format!("yaw{i}_rad")).unwrap_or_default();
+        let yl = col(hs, &format!("y{i}_m")).unwrap_or_default();
+        let p = p0[k] * scale;
+        wheelsets.push(WheelsetCurving {
+            index: i,
+            axle_load_n: p,
+            max_sum_y_n: sum_y.iter().copied().fold(0.0, f64::max),
+            max_sum_y_2m_n: sliding_mean_max(&s_col, &sum_y, 2.0),
+            prudhomme_n: prudhomme_limit(p, 0.85),
+            yaw_mid_rad: yaw.last().copied().unwrap_or(f64::NAN),
+            yaw_peak_rad: yaw.iter().fold(0.0f64, |a, v| a.max(v.abs())),
+            y_mid_m: yl.last().copied().unwrap_or(f64::NAN),
+        });
+    }
+    Ok(CurvingResult {
+        radius_m: radius,
+        speed_m_s: speed,
+        anc_m_s2: speed * speed / radius,
+        psi0_rad: half_wheelbase / radius,
+        wheels,
+        wheelsets,
+        run: r,
+    })
+}

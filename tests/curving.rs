@@ -1,0 +1,67 @@
+//! Curving runs (issue 10, first part): the Y25 through the study's curves at
+//! anc = 0.6 m/s², EN 14363 quantities from the histories.
+
+use raildyn::analysis::curving::{curving_run, sliding_mean_max};
+use raildyn::track::geometry_file;
+
+fn base(load: &str) -> raildyn::scenario::Scenario {
+    raildyn::scenario::embedded(&format!("y25_{load}_straight")).unwrap()
+}
+
+/// Catches a curving evaluation with wrong signs or limits: at R = 400 m the speed gives
+/// anc = 0.6 m/s², ΣY stays below the Prud'homme limit computed from the model's axle
+/// loads, the axle loads sum to the weight, and the mirrored curve gives the same figures.
+#[test]
+fn r400_tare_and_laden() {
+    let track = geometry_file::embedded("curve_r400").unwrap();
+    for load in ["tare", "laden"] {
+        let r = curving_run(&base(load), track.clone(), "curve_r400", 0.6, 0.9).unwrap();
+        let m = curving_run(
+            &base(load),
+            track.mirrored(),
+            "curve_r400 mirrored",
+            0.6,
+            0.9,
+        )
+        .unwrap();
+        assert!((r.anc_m_s2 - 0.6).abs() < 1e-9);
+        let p: f64 = r.wheelsets.iter().map(|w| w.axle_load_n).sum();
+        assert!(
+            (p / r.run.weight_n - 1.0).abs() < 1e-6,
+            "{p} vs {}",
+            r.run.weight_n
+        );
+        for (a, b) in r.wheelsets.iter().zip(&m.wheelsets) {
+            eprintln!(
+                "{load} R400 ws{}: P {:.1} kN, max ΣY {:.2} kN (2 m {:.2}), limit {:.1} kN, yaw mid {:.3} mrad (Ψ0 {:.3}), y mid {:.2} mm",
+                a.index, a.axle_load_n / 1e3, a.max_sum_y_n / 1e3, a.max_sum_y_2m_n / 1e3, a.prudhomme_n / 1e3,
+                a.yaw_mid_rad * 1e3, r.psi0_rad * 1e3, a.y_mid_m * 1e3
+            );
+            assert!(a.max_sum_y_n < a.prudhomme_n);
+            assert!(
+                (a.max_sum_y_n / b.max_sum_y_n - 1.0).abs() < 1e-3,
+                "mirror ΣY"
+            );
+            assert!(
+                (a.yaw_mid_rad + b.yaw_mid_rad).abs() < 1e-3 * a.yaw_mid_rad.abs() + 1e-7,
+                "mirror yaw"
+            );
+        }
+        let worst = r
+            .wheels
+            .iter()
+            .map(|w| w.max_y_over_q)
+            .fold(f64::MIN, f64::max);
+        eprintln!("{load} R400: max Y/Q {worst:.3}");
+        assert!(worst.is_finite() && worst < 1.2);
+    }
+}
+
+/// Catches a wrong window: the 2 m sliding mean of a ramp is its value at the window centre.
+#[test]
+fn sliding_mean_of_a_ramp() {
+    let s: Vec<f64> = (0..1001).map(|k| k as f64 * 0.01).collect();
+    let v: Vec<f64> = s.iter().map(|x| 3.0 * x).collect();
+    let m = sliding_mean_max(&s, &v, 2.0);
+    assert!((m - 3.0 * 9.0).abs() < 1e-9, "{m}");
+}
