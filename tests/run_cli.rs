@@ -372,3 +372,29 @@ fn eigen_reports_modes_and_a_critical_speed() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--critical"));
 }
+
+/// Catches a curving command that ignores its flags: one radius and load give one run
+/// with the asked anc; an unknown radius is an input error naming `--radius`.
+#[test]
+fn curving_runs_one_curve_and_rejects_unknown_radii() {
+    let out = raildyn()
+        .args(["curving", "--load", "tare", "--radius", "1000", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let runs = j["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 1);
+    assert!((runs[0]["anc_m_s2"].as_f64().unwrap() - 0.6).abs() < 1e-9);
+    assert!((runs[0]["radius_m"].as_f64().unwrap() - 1000.0).abs() < 1e-6);
+    let bad = raildyn()
+        .args(["curving", "--radius", "300"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--radius"));
+}

@@ -11,6 +11,7 @@ use clap::{Parser, Subcommand};
 mod axlebox;
 mod conicity;
 mod creep;
+mod curving;
 mod eigen;
 mod progress;
 mod report;
@@ -41,6 +42,8 @@ pub enum Command {
     Slant(slant::Args),
     /// Run a vehicle on track from a scenario: histories, Q, Y, Y/Q, derailment stop.
     Run(run::Args),
+    /// Curving through the study's curves at anc: Y/Q, ΣY against Prud'homme, wheelset yaw.
+    Curving(curving::Args),
     /// Eigenvalues of the vehicle on straight track at a speed; the linear critical speed.
     Eigen(eigen::Args),
     /// Equivalent conicity (EN 15302) of a wheel/rail profile pair, with Δr(y) tables.
@@ -77,6 +80,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Slant(a) => slant::run_cmd(a),
         Command::Run(a) => run::run_cmd(a),
         Command::Eigen(a) => eigen::run_cmd(a),
+        Command::Curving(a) => curving::run_cmd(a),
         Command::Conicity(a) => conicity::run(a),
         Command::Creep(a) => creep::run(a),
     }

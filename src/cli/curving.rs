@@ -1,0 +1,156 @@
+//! `raildyn curving`: the vehicle through the study's curves at a given uncompensated
+//! lateral acceleration, with the EN 14363 quantities (`docs/curving.md`).
+
+use std::process::ExitCode;
+
+use anyhow::Result;
+
+use super::run::ContactArg;
+use crate::analysis::curving::{curving_run, CurvingResult};
+use crate::error::InputError;
+
+/// Load cases of `raildyn curving`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LoadCases {
+    /// Empty wagon.
+    Tare,
+    /// Loaded wagon.
+    Laden,
+    /// Both.
+    Both,
+}
+
+/// Flags of `raildyn curving`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Load case(s) of the embedded Y25 scenarios.
+    #[arg(long, value_enum, default_value = "both")]
+    pub load: LoadCases,
+    /// Vehicle model file instead of the embedded Y25.
+    #[arg(long, value_name = "FILE")]
+    pub model: Option<std::path::PathBuf>,
+    /// Curve radius [m]; one of the embedded curves (60, 100, 200, 400, 1000). Repeatable;
+    /// default: all five.
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub radius: Vec<f64>,
+    /// Uncompensated lateral acceleration [m/s²].
+    #[arg(
+        long,
+        value_name = "M_S2",
+        default_value_t = 0.6,
+        allow_negative_numbers = true
+    )]
+    pub anc: f64,
+    /// Contact level instead of the scenario's (conicity).
+    #[arg(long, value_enum)]
+    pub contact: Option<ContactArg>,
+    /// Half wheelbase a of the bogies for Ψ0 = a/R [m].
+    #[arg(long, value_name = "M", default_value_t = 0.9)]
+    pub half_wheelbase: f64,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+const CLI: &str = "<command line>";
+const RADII: [f64; 5] = [60.0, 100.0, 200.0, 400.0, 1000.0];
+
+/// Run `raildyn curving`.
+pub fn run_cmd(a: Args) -> Result<ExitCode> {
+    if !(a.anc.is_finite() && a.anc > 0.0 && a.anc <= 3.0) {
+        return Err(InputError::new(
+            CLI,
+            "--anc",
+            format!("must be in (0, 3] m/s², got {}", a.anc),
+        )
+        .into());
+    }
+    if !(a.half_wheelbase.is_finite() && a.half_wheelbase > 0.0 && a.half_wheelbase < 10.0) {
+        return Err(InputError::new(
+            CLI,
+            "--half-wheelbase",
+            format!("must be in (0, 10) m, got {}", a.half_wheelbase),
+        )
+        .into());
+    }
+    let radii: Vec<f64> = if a.radius.is_empty() {
+        RADII.to_vec()
+    } else {
+        a.radius.clone()
+    };
+    for r in &radii {
+        if !RADII.contains(r) {
+            return Err(InputError::new(
+                CLI,
+                "--radius",
+                format!("{r} m is not an embedded curve (60, 100, 200, 400, 1000)"),
+            )
+            .into());
+        }
+    }
+    let loads: &[&str] = match a.load {
+        LoadCases::Tare => &["tare"],
+        LoadCases::Laden => &["laden"],
+        LoadCases::Both => &["tare", "laden"],
+    };
+    let mut results: Vec<(String, CurvingResult)> = Vec::new();
+    for load in loads {
+        let mut base = crate::scenario::embedded(&format!("y25_{load}_straight"))?;
+        if let Some(m) = &a.model {
+            base.vehicle = crate::model::load(m)?;
+        }
+        if let Some(c) = a.contact {
+            base.contact.level = Some(
+                match c {
+                    ContactArg::Linear => "linear",
+                    ContactArg::Conicity => "conicity",
+                    ContactArg::Profile => "profile",
+                }
+                .into(),
+            );
+        }
+        for r in &radii {
+            let name = format!("curve_r{r:.0}");
+            let track = crate::track::geometry_file::embedded(&name)?;
+            let res = curving_run(&base, track, &name, a.anc, a.half_wheelbase)
+                .map_err(|e| anyhow::anyhow!("{load}, R = {r} m: {e}"))?;
+            results.push((load.to_string(), res));
+        }
+    }
+    if a.json {
+        let v: Vec<serde_json::Value> = results
+            .iter()
+            .map(|(l, r)| {
+                let mut j = serde_json::to_value(r).unwrap_or_default();
+                j["load"] = l.clone().into();
+                j
+            })
+            .collect();
+        super::print_out(
+            &(serde_json::to_string_pretty(&serde_json::json!({ "runs": v }))? + "\n"),
+        )?;
+    } else {
+        let mut s = String::from("load   R [m]  V [m/s]  max Y/Q  Y/Q 2 m  max ΣY1 kN  limit kN  Ψ1 mrad  Ψ0 mrad  Ψ1/Ψ0\n");
+        for (l, r) in &results {
+            let yq = r
+                .wheels
+                .iter()
+                .map(|w| w.max_y_over_q)
+                .fold(f64::MIN, f64::max);
+            let yq2 = r
+                .wheels
+                .iter()
+                .map(|w| w.max_y_over_q_2m)
+                .fold(f64::MIN, f64::max);
+            let w1 = &r.wheelsets[0];
+            s +=
+                &format!(
+                "{l:<6} {:>6.0} {:>8.2} {:>8.3} {:>8.3} {:>11.2} {:>9.1} {:>8.3} {:>8.3} {:>6.2}\n",
+                r.radius_m, r.speed_m_s, yq, yq2, w1.max_sum_y_n / 1e3, w1.prudhomme_n / 1e3,
+                w1.yaw_mid_rad * 1e3, r.psi0_rad * 1e3, w1.yaw_mid_rad.abs() / r.psi0_rad
+            );
+        }
+        super::print_out(&s)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
