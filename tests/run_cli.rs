@@ -398,3 +398,37 @@ fn curving_runs_one_curve_and_rejects_unknown_radii() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--radius"));
 }
+
+/// Catches a stability command that does not search: the runs it reports bracket the
+/// critical speed within 0.25 m/s (stable below, unstable above), and bad ranges are
+/// input errors.
+#[test]
+fn stability_brackets_the_critical_speed() {
+    let out = raildyn()
+        .args(["stability", "--duration", "4", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let lo = j["search"]["bracket"][0].as_f64().unwrap();
+    let hi = j["search"]["bracket"][1].as_f64().unwrap();
+    assert!(hi > lo && hi - lo <= 0.25 + 1e-9, "{lo} {hi}");
+    for r in j["search"]["runs"].as_array().unwrap() {
+        let (v, stable) = (r[0].as_f64().unwrap(), r[1]["stable"].as_bool().unwrap());
+        assert_eq!(
+            stable,
+            v <= lo,
+            "run at {v} m/s: stable {stable}, bracket {lo}–{hi}"
+        );
+    }
+    let bad = raildyn()
+        .args(["stability", "--range", "30", "10"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--range"));
+}

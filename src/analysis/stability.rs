@@ -289,3 +289,75 @@ pub fn sliding_rms_max(s: &[f64], v: &[f64], window: f64) -> f64 {
     }
     best
 }
+
+/// Settings of a critical-speed search over transient runs of a scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SearchSettings {
+    /// Wheelset whose lateral displacement is measured.
+    pub wheelset: u32,
+    /// Simulated time of each run [s].
+    pub duration: f64,
+    /// Speed range [m/s].
+    pub range: (f64, f64),
+    /// First speed [m/s].
+    pub start: f64,
+    /// Bracketing step [m/s].
+    pub step: f64,
+    /// Bisection tolerance [m/s] (0.25 in issue 9).
+    pub tolerance: f64,
+    /// Stability criterion.
+    pub criterion: DecayCriterion,
+}
+
+/// Critical speed of a scenario's vehicle by transient runs: at each speed the scenario
+/// (its impulse, contact, vehicle) runs for `duration` seconds and the lateral
+/// displacement of the measured wheelset after the impulse goes through
+/// [`decay_measure`]; a derailment counts as unstable. `progress` sees every run.
+pub fn scenario_critical_speed(
+    base: &crate::scenario::Scenario,
+    st: &SearchSettings,
+    progress: &mut dyn FnMut(f64, &DecayMeasure),
+) -> Result<SpeedSearch, SearchError> {
+    let after = base
+        .impulse
+        .as_ref()
+        .map(|i| i.start + i.duration)
+        .unwrap_or(0.0);
+    let column = format!("y{}_m", st.wheelset);
+    let run_at = |v: f64| -> Result<DecayMeasure, String> {
+        let mut s = base.clone();
+        s.speed = crate::track::frame::SpeedProfile::Constant { speed: v };
+        s.duration = st.duration;
+        let r = crate::analysis::running::run(&s, &mut |_| {}).map_err(|e| e.to_string())?;
+        if let Some(f) = &r.failure {
+            if f.reason.contains("derailment") {
+                let m = DecayMeasure {
+                    peak_amplitude_m: f64::INFINITY,
+                    final_amplitude_m: f64::INFINITY,
+                    decay_rate_per_m: f64::INFINITY,
+                    frequency_hz: f64::NAN,
+                    wavelength_m: f64::NAN,
+                    stable: false,
+                };
+                progress(v, &m);
+                return Ok(m);
+            }
+            return Err(format!("t = {:.3} s: {}", f.t, f.reason));
+        }
+        let h = r.history("wheelsets").ok_or("no wheelset history")?;
+        let k = h
+            .index(&column)
+            .ok_or_else(|| format!("no wheelset {}", st.wheelset))?;
+        let (t, sv, y) = (h.column(0), h.column(1), h.column(k));
+        let s_from = sv
+            .iter()
+            .zip(&t)
+            .find(|(_, tt)| **tt >= after)
+            .map(|(s, _)| *s)
+            .unwrap_or(0.0);
+        let m = decay_measure(&t, &sv, &y, s_from, &st.criterion);
+        progress(v, &m);
+        Ok(m)
+    };
+    search_critical_speed(run_at, st.start, st.step, st.range, st.tolerance)
+}

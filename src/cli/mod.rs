@@ -17,6 +17,7 @@ mod progress;
 mod report;
 mod run;
 mod slant;
+mod stability;
 mod statics;
 mod wagon;
 
@@ -42,6 +43,8 @@ pub enum Command {
     Slant(slant::Args),
     /// Run a vehicle on track from a scenario: histories, Q, Y, Y/Q, derailment stop.
     Run(run::Args),
+    /// Critical speed by transient runs after the lateral impulse (bracket and bisect).
+    Stability(stability::Args),
     /// Curving through the study's curves at anc: Y/Q, ΣY against Prud'homme, wheelset yaw.
     Curving(curving::Args),
     /// Eigenvalues of the vehicle on straight track at a speed; the linear critical speed.
@@ -81,6 +84,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Run(a) => run::run_cmd(a),
         Command::Eigen(a) => eigen::run_cmd(a),
         Command::Curving(a) => curving::run_cmd(a),
+        Command::Stability(a) => stability::run_cmd(a),
         Command::Conicity(a) => conicity::run(a),
         Command::Creep(a) => creep::run(a),
     }
