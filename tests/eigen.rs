@@ -1,11 +1,13 @@
 //! Eigenvalue analysis on track (issue 9 §2) against the closed form of the 2-DOF
 //! sprung wheelset (Routh–Hurwitz, docs/wheel-rail.md §3).
 
+mod common;
+
 use std::sync::Arc;
 
 use raildyn::analysis::eigen::{least_damped_hunting, linearise, modes};
 use raildyn::solver::{solve_static, StaticSettings};
-use raildyn::track::closed_forms::{critical_speed_2dof, SprungWheelset};
+use raildyn::track::closed_forms::critical_speed_2dof;
 use raildyn::track::frame::SpeedProfile;
 use raildyn::track::geometry_file;
 use raildyn::track::run::TrackRun;
@@ -36,17 +38,7 @@ fn hunting_real_part(speed: f64) -> (f64, f64) {
 /// Routh–Hurwitz critical speed within 0.1 %, and its frequency the closed form's.
 #[test]
 fn eigen_critical_speed_matches_routh_hurwitz() {
-    let w = SprungWheelset {
-        mass: 1225.0,
-        yaw_inertia: 750.0,
-        lateral_stiffness: 1.0e6,
-        yaw_stiffness: 1.0e6,
-        r0: 0.46,
-        e: 0.75,
-        conicity: 0.2,
-        f11: 6.0e6,
-        f22: 6.0e6,
-    };
+    let w = common::sprung_wheelset();
     let vc = critical_speed_2dof(&w);
     let (mut lo, mut hi) = (0.8 * vc, 1.2 * vc);
     assert!(hunting_real_part(lo).0 < 0.0 && hunting_real_part(hi).0 > 0.0);

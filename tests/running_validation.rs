@@ -1,6 +1,8 @@
 //! Running on track against closed forms (issue 8 §4): Klingel's wavelength, the 2-DOF
 //! critical speed, the pure-rolling offset in a steady curve.
 
+mod common;
+
 use std::sync::Arc;
 
 use raildyn::analysis::track_statics::equilibrium_on_track;
@@ -8,7 +10,6 @@ use raildyn::solver::{integrate, OdeSettings, StaticSettings};
 use raildyn::system::System;
 use raildyn::track::closed_forms::{
     critical_speed_2dof, klingel_wavelength, pure_rolling_offset, rigid_bogie_wavelength,
-    SprungWheelset,
 };
 use raildyn::track::frame::SpeedProfile;
 use raildyn::track::geometry_file;
@@ -101,17 +102,7 @@ fn growth(sys: &System, mut y0: Vec<f64>, t_end: f64) -> f64 {
 /// directions: transient runs bracket the Routh–Hurwitz critical speed within 1 %.
 #[test]
 fn sprung_wheelset_critical_speed_is_bracketed() {
-    let w = SprungWheelset {
-        mass: 1225.0,
-        yaw_inertia: 750.0,
-        lateral_stiffness: 1.0e6,
-        yaw_stiffness: 1.0e6,
-        r0: 0.46,
-        e: 0.75,
-        conicity: 0.2,
-        f11: 6.0e6,
-        f22: 6.0e6,
-    };
+    let w = common::sprung_wheelset();
     let vc = critical_speed_2dof(&w);
     assert!(vc.is_finite() && vc > 1.0, "closed form {vc}");
     let track = geometry_file::embedded("straight").unwrap();
@@ -299,17 +290,7 @@ fn profile_contact_crosses_the_jumps() {
 #[test]
 fn critical_speed_search_finds_the_2dof_value() {
     use raildyn::analysis::stability::{decay_measure, search_critical_speed, DecayCriterion};
-    let w = SprungWheelset {
-        mass: 1225.0,
-        yaw_inertia: 750.0,
-        lateral_stiffness: 1.0e6,
-        yaw_stiffness: 1.0e6,
-        r0: 0.46,
-        e: 0.75,
-        conicity: 0.2,
-        f11: 6.0e6,
-        f22: 6.0e6,
-    };
+    let w = common::sprung_wheelset();
     let vc = critical_speed_2dof(&w);
     let track = geometry_file::embedded("straight").unwrap();
     let run_at = |v: f64| {

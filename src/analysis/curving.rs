@@ -4,35 +4,12 @@
 
 use serde::Serialize;
 
+pub use super::post::sliding_mean_max;
 use super::running::{run, RunResult};
 use super::stability::prudhomme_limit;
 use crate::scenario::Scenario;
 use crate::track::frame::SpeedProfile;
 use crate::track::geometry::TrackGeometry;
-
-/// Largest sliding mean of v(s) over windows of `window` metres (EN 14363's 2 m mean of
-/// Y/Q and ΣY); trapezoidal weights; NaN when the run is shorter than one window.
-pub fn sliding_mean_max(s: &[f64], v: &[f64], window: f64) -> f64 {
-    let n = s.len().min(v.len());
-    if n < 2 || s[n - 1] - s[0] < window {
-        return f64::NAN;
-    }
-    let mut cum = vec![0.0; n];
-    for k in 1..n {
-        cum[k] = cum[k - 1] + 0.5 * (v[k] + v[k - 1]) * (s[k] - s[k - 1]);
-    }
-    let (mut best, mut a) = (f64::NEG_INFINITY, 0usize);
-    for b in 1..n {
-        while a + 1 < b && s[b] - s[a + 1] >= window {
-            a += 1;
-        }
-        let len = s[b] - s[a];
-        if len >= window {
-            best = best.max((cum[b] - cum[a]) / len);
-        }
-    }
-    best
-}
 
 /// The circular part of a track: (start, end) of the longest constant-curvature section
 /// with non-zero curvature, and its curvature.

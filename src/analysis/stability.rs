@@ -267,27 +267,8 @@ pub fn prudhomme_limit(axle_load: f64, alpha: f64) -> f64 {
 /// weighted by their distance step (trapezoidal), so uneven sampling is allowed; NaN when
 /// the run is shorter than one window.
 pub fn sliding_rms_max(s: &[f64], v: &[f64], window: f64) -> f64 {
-    let n = s.len().min(v.len());
-    if n < 2 || s[n - 1] - s[0] < window {
-        return f64::NAN;
-    }
-    // cumulative ∫v² ds by the trapezoidal rule
-    let mut cum = vec![0.0; n];
-    for k in 1..n {
-        cum[k] = cum[k - 1] + 0.5 * (v[k] * v[k] + v[k - 1] * v[k - 1]) * (s[k] - s[k - 1]);
-    }
-    let mut best = 0.0f64;
-    let mut a = 0usize;
-    for b in 1..n {
-        while a + 1 < b && s[b] - s[a + 1] >= window {
-            a += 1;
-        }
-        let len = s[b] - s[a];
-        if len >= window {
-            best = best.max(((cum[b] - cum[a]) / len).sqrt());
-        }
-    }
-    best
+    let squares: Vec<f64> = v.iter().map(|x| x * x).collect();
+    super::post::sliding_mean_max(s, &squares, window).sqrt()
 }
 
 /// Settings of a critical-speed search over transient runs of a scenario.

@@ -134,6 +134,9 @@ pub struct WheelRail {
     pub creep: CreepLaw,
     /// Hertz shape at nominal curvatures (conical levels; the profile level has one per patch).
     pub shape: HertzShape,
+    /// Normal approach of `shape` under 1 N, δ₁ [m] (the conical levels' Hertz law
+    /// N = (δ/δ₁)^{3/2}; computed once at build).
+    pub unit_approach: f64,
     /// Elastic constants.
     pub material: Material,
     /// Wheel–rail friction coefficient μ [-].
@@ -206,10 +209,6 @@ struct WheelLoads {
 }
 
 impl WheelRail {
-    fn hertz_unit_approach(&self, shape: &HertzShape) -> f64 {
-        shape.contact(1.0, &self.material).approach
-    }
-
     /// Loads from one patch on wheel `sign`, accumulated into `w`.
     fn patch_loads(
         &self,
@@ -247,8 +246,7 @@ impl WheelRail {
                     0.5 * stiffness * approach * approach,
                 ),
                 NormalLaw::Hertz { damping } => {
-                    let d1 = self.hertz_unit_approach(&p.shape);
-                    let n = (approach / d1).powf(1.5);
+                    let n = (approach / self.unit_approach).powf(1.5);
                     (n, damping, 0.4 * n * approach)
                 }
             },

@@ -329,6 +329,8 @@ impl ElementSpec for WheelRailSpec {
                     .unwrap_or(r0)
             }
         };
+        let shape = shape?;
+        let unit_approach = shape.contact(1.0, &material).approach;
         Some(crate::elements::Element::WheelRail(WheelRail {
             rolling_radius: r0,
             spin_radius,
@@ -336,7 +338,8 @@ impl ElementSpec for WheelRailSpec {
             geometry,
             normal,
             creep,
-            shape: shape?,
+            shape,
+            unit_approach,
             material,
             friction: friction.unwrap_or(0.0),
             spin: p.spin.unwrap_or(true),
