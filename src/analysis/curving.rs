@@ -165,9 +165,9 @@ pub fn curving_run(
             max_sum_y_n: sum_y.iter().copied().fold(0.0, f64::max),
             max_sum_y_2m_n: sliding_mean_max(&s_col, &sum_y, 2.0),
             prudhomme_n: prudhomme_limit(p, 0.85),
-            yaw_mid_rad: yaw.last().copied().unwrap_or(f64::NAN),
+            yaw_mid_rad: tail_mean(&s_col, &yaw, STEADY_WINDOW),
             yaw_peak_rad: yaw.iter().fold(0.0f64, |a, v| a.max(v.abs())),
-            y_mid_m: yl.last().copied().unwrap_or(f64::NAN),
+            y_mid_m: tail_mean(&s_col, &yl, STEADY_WINDOW),
         });
     }
     Ok(CurvingResult {
@@ -179,4 +179,19 @@ pub fn curving_run(
         wheelsets,
         run: r,
     })
+}
+
+/// Distance over which the steady values at the middle of the circular part are averaged
+/// (the end of the run): a residual oscillation of the wheelsets is averaged out [m].
+pub const STEADY_WINDOW: f64 = 20.0;
+
+/// Mean of `v` over the last `window` metres of `s` (NaN: no samples).
+fn tail_mean(s: &[f64], v: &[f64], window: f64) -> f64 {
+    let n = s.len().min(v.len());
+    if n == 0 {
+        return f64::NAN;
+    }
+    let k0 = s[..n].partition_point(|x| *x < s[n - 1] - window);
+    let seg = &v[k0..n];
+    seg.iter().sum::<f64>() / seg.len() as f64
 }

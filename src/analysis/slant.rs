@@ -639,7 +639,7 @@ fn friction_state(rs: &RigSystem, t: f64, y: &[f64]) -> Vec<FrictionState> {
 /// oscillation (the body roll on the sidebearer springs, which the friction-locked
 /// primary suspension leaves lightly damped) when one can be found, so that the mean
 /// removes it; otherwise `fallback`.
-fn averaging_window(t: &[f64], q: &[Vec<f64>], q0: &[f64], fallback: f64) -> f64 {
+fn averaging_window(t: &[f64], q: &[Vec<f64>], q0: &[f64], fallback: f64, tolerance: f64) -> f64 {
     // the wheel that swings most
     let swing = |k: usize| {
         let hi = q.iter().map(|r| r[k]).fold(f64::NEG_INFINITY, f64::max);
@@ -649,6 +649,11 @@ fn averaging_window(t: &[f64], q: &[Vec<f64>], q0: &[f64], fallback: f64) -> f64
     let Some(k) = (0..q0.len()).max_by(|a, b| swing(*a).total_cmp(&swing(*b))) else {
         return fallback;
     };
+    // a residual swing below half the settling tolerance cannot bias the mean: no
+    // period-aligned window needed (a slow wander would otherwise stretch it)
+    if swing(k) < 0.5 * tolerance {
+        return fallback;
+    }
     let x: Vec<f64> = q.iter().map(|r| r[k]).collect();
     match extremum_frequency(t, &x, 1e-3 * q0[k]) {
         Some(f) if f > 0.0 && f.is_finite() => {
@@ -763,9 +768,15 @@ fn settle(
     let n = q0.len();
     let t_end = t.last().copied().unwrap_or(0.0);
     let i_hold = t.partition_point(|&ti| ti < t_ramp_end);
-    let window = averaging_window(&t[i_hold..], &q[i_hold..], q0, s.settle_window)
-        .min(t_end - t_ramp_end)
-        .max(0.0);
+    let window = averaging_window(
+        &t[i_hold..],
+        &q[i_hold..],
+        q0,
+        s.settle_window,
+        s.settle_tolerance,
+    )
+    .min(t_end - t_ramp_end)
+    .max(0.0);
     let mean_over = |a: f64, b: f64| -> Vec<f64> {
         let i0 = t.partition_point(|&ti| ti < a);
         let i1 = t.partition_point(|&ti| ti <= b);

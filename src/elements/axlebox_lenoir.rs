@@ -21,11 +21,31 @@
 //! a net force on the box: it is reacted by the guide (F1), so the *normal load* follows
 //! the link load while the *net* longitudinal force is −N_p − k_x·dx + F1 − F2, which is
 //! zero at rest with N_p ≠ 0. See `docs/axlebox.md` for the derivation.
+//!
+//! Two readings of the box's longitudinal support ([`Guide`], `docs/axlebox.md` §2.1):
+//! `contact` (default) keeps the box on a rigid guide face, so it moves longitudinally
+//! only once a force beyond N_p pulls it off; `floating` is the seed's eq. (15) about the
+//! static position: the box is held by F_x = −(k_x + k_z tan²α)·dx − c·ẋ between the
+//! clearance stops (c the stop damping: the seed's law has no longitudinal damping, and
+//! without it the box rings undamped on a test rig), while the link's static push N_p still presses both faces (normal load N_p each,
+//! the seed's factor 2). The vertical and lateral laws are the same in both.
 
 use super::spec::{BuildCx, ElementSpec};
 use super::{ElementInput, ElementOutput, ElementSinks, ForceElement, Relative};
 use crate::friction::{dissipated_power, FrictionLaw};
 use crate::math::Vec3;
+
+/// How the axle box is held longitudinally (`docs/axlebox.md` §2.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Guide {
+    /// Pressed by the link on a rigid guide face (unilateral stop F1 at the guide clearance).
+    #[default]
+    Contact,
+    /// Seed eq. (15) about the static position: springs k_x + k_z tan²α (and the stop
+    /// damping) between the clearance stops; both faces carry the link push N_p.
+    Floating,
+}
 
 /// Parameters of the equivalent Lenoir-link axle box.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,7 +66,7 @@ pub struct AxleboxLenoir {
     pub friction: FrictionLaw,
     /// Stiffness of the guide and clearance stops F1, F2 [N/m].
     pub stop_stiffness: f64,
-    /// Damping of the guide and clearance stops [N·s/m].
+    /// Damping of the guide and clearance stops, and of the floating box's dx [N·s/m].
     pub stop_damping: f64,
     /// Clearance between the box and the guide face (−x side) at design, c₁ [m].
     pub guide_clearance: f64,
@@ -54,6 +74,8 @@ pub struct AxleboxLenoir {
     pub stop_clearance: f64,
     /// Spring compression at the design position, s₀ [m].
     pub preload_compression: f64,
+    /// Longitudinal support of the box.
+    pub guide: Guide,
 }
 
 /// Every internal force of the axle box at one instant, for reports and tests.
@@ -73,7 +95,7 @@ pub struct AxleboxLenoirOutput {
     pub outer_springs: f64,
     /// Pusher (link) normal load N_p [N].
     pub pusher_normal: f64,
-    /// Guide face contact F1 [N].
+    /// Normal load of the guide face [N]: the stop F1 (`contact`), N_p + F1 (`floating`).
     pub guide_contact: f64,
     /// Opposite clearance stop F2 [N].
     pub stop_contact: f64,
@@ -100,9 +122,16 @@ impl AxleboxLenoir {
     /// All internal forces from the relative displacement `d` and velocity `v` (j axes).
     #[inline]
     pub fn forces(&self, d: &Vec3, v: &Vec3) -> AxleboxLenoirOutput {
+        let floating = self.guide == Guide::Floating;
         let s = self.preload_compression + d[2];
         let inner = self.kz * s;
-        let s_link = s + self.tan_alpha * d[0];
+        // floating: eq. (15) linearised about the static position, the link's dx
+        // coupling carried by the longitudinal spring k_z tan²α below
+        let s_link = if floating {
+            s
+        } else {
+            s + self.tan_alpha * d[0]
+        };
         let link = self.kz * s_link.max(0.0);
         let pusher = self.tan_alpha * link;
         let outer = if s > self.outer_gap {
@@ -113,11 +142,20 @@ impl AxleboxLenoir {
         let (f1, el1) = self.contact(-d[0] - self.guide_clearance, -v[0]);
         let (f2, el2) = self.contact(d[0] - self.stop_clearance, v[0]);
         let vs = [v[1], v[2]];
+        let (guide_normal, fx_springs) = if floating {
+            (
+                pusher + f1,
+                -(self.kx + self.kz * self.tan_alpha * self.tan_alpha) * d[0]
+                    - self.stop_damping * v[0],
+            )
+        } else {
+            (f1, -pusher - self.kx * d[0])
+        };
         let fp = self.friction.force_2d(vs, pusher + f2);
-        let fg = self.friction.force_2d(vs, f1);
+        let fg = self.friction.force_2d(vs, guide_normal);
         let friction = [fp[0] + fg[0], fp[1] + fg[1]];
         let force = Vec3::new(
-            -pusher - self.kx * d[0] + f1 - f2,
+            fx_springs + f1 - f2,
             -2.0 * self.ky * d[1] + friction[0],
             -inner - link - outer + friction[1],
         );
@@ -129,10 +167,16 @@ impl AxleboxLenoir {
             link_spring: link,
             outer_springs: outer,
             pusher_normal: pusher,
-            guide_contact: f1,
+            guide_contact: guide_normal,
             stop_contact: f2,
             friction,
-            stop_power_loss: (f1 - el1) * (-v[0]) + (f2 - el2) * v[0],
+            stop_power_loss: (f1 - el1) * (-v[0])
+                + (f2 - el2) * v[0]
+                + if floating {
+                    self.stop_damping * v[0] * v[0]
+                } else {
+                    0.0
+                },
             force,
         }
     }
@@ -146,13 +190,23 @@ impl AxleboxLenoir {
     /// Elastic energy at displacement `d` (springs and stops) [J].
     fn energy(&self, d: &Vec3) -> f64 {
         let s = self.preload_compression + d[2];
-        let s_link = (s + self.tan_alpha * d[0]).max(0.0);
+        let floating = self.guide == Guide::Floating;
+        let s_link = if floating {
+            s.max(0.0)
+        } else {
+            (s + self.tan_alpha * d[0]).max(0.0)
+        };
+        let kx = if floating {
+            self.kx + self.kz * self.tan_alpha * self.tan_alpha
+        } else {
+            self.kx
+        };
         let outer = (s - self.outer_gap).max(0.0);
         let p1 = (-d[0] - self.guide_clearance).max(0.0);
         let p2 = (d[0] - self.stop_clearance).max(0.0);
         0.5 * self.kz * (s * s + s_link * s_link)
             + self.kz_outer * outer * outer
-            + 0.5 * self.kx * d[0] * d[0]
+            + 0.5 * kx * d[0] * d[0]
             + self.ky * d[1] * d[1]
             + 0.5 * self.stop_stiffness * (p1 * p1 + p2 * p2)
     }
@@ -236,6 +290,9 @@ crate::element_spec!(
         stop_clearance: f64,
         /// Spring compression at the design position [m] (default 0).
         preload_compression: f64,
+        /// Longitudinal support: `contact` (default, rigid guide face) or `floating`
+        /// (seed eq. 15 about the static position; docs/axlebox.md §2.1).
+        guide: Guide,
     }
 );
 
@@ -313,6 +370,7 @@ impl ElementSpec for AxleboxLenoirSpec {
                 0.0,
                 Clearance,
             ),
+            guide: p.guide.unwrap_or_default(),
         }))
     }
 }
@@ -374,6 +432,62 @@ mod tests {
         assert!(f > 0.99 * limit);
         // opposite to the sliding velocity
         assert!(out.friction[0] < 0.0 && out.friction[1] > 0.0);
+    }
+
+    fn floating() -> AxleboxLenoir {
+        AxleboxLenoir {
+            guide: Guide::Floating,
+            guide_clearance: 0.005,
+            stop_clearance: 0.005,
+            ..tare()
+        }
+    }
+
+    /// Catches a floating box that is not the seed's eq. (15) about the static position:
+    /// no net Fx at dx = 0 under any load, stiffness k_x + k_z tan²α, both faces at N_p.
+    #[test]
+    fn floating_box_is_seed_eq15() {
+        let a = floating();
+        for dz in [0.01, 0.03, 0.06] {
+            let rest = a.forces(&Vec3::new(0.0, 0.0, dz), &Vec3::zeros());
+            assert!(rest.force[0].abs() < 1e-9);
+            let n = a.tan_alpha * a.kz * dz;
+            assert!((rest.pusher_normal - n).abs() < 1e-9 * n);
+            assert!((rest.guide_contact - n).abs() < 1e-9 * n);
+            // same vertical law as the contact reading at dx = 0
+            let c = tare().forces(&Vec3::new(0.0, 0.0, dz), &Vec3::zeros());
+            assert!((rest.force[2] - c.force[2]).abs() < 1e-9 * c.force[2].abs());
+            let dx = 1e-3;
+            let moved = a.forces(&Vec3::new(dx, 0.0, dz), &Vec3::zeros());
+            let k = -moved.force[0] / dx;
+            let k_seed = a.kx + a.kz * a.tan_alpha * a.tan_alpha;
+            assert!((k - k_seed).abs() < 1e-9 * k_seed, "{k} vs {k_seed}");
+            assert!(
+                (-a.forces(&Vec3::new(-dx, 0.0, dz), &Vec3::zeros()).force[0] / -dx - k_seed).abs()
+                    < 1e-9 * k_seed
+            );
+        }
+        // the clearance stops close at ±5 mm
+        let past = a.forces(&Vec3::new(-0.006, 0.0, 0.02), &Vec3::zeros());
+        assert!(past.force[0] > 0.9 * a.stop_stiffness * 0.001);
+    }
+
+    /// Catches energy bookkeeping errors of the floating reading.
+    #[test]
+    fn power_balance_floating() {
+        let e = Element::AxleboxLenoir(floating());
+        check_power_balance(
+            &e,
+            [
+                Vec3::new(-2e-3, 0.001, 0.02),
+                Vec3::zeros(),
+                Vec3::new(-1e-2, 0.05, 0.2),
+                Vec3::zeros(),
+            ],
+            [Vec3::zeros(), Vec3::zeros(), Vec3::zeros(), Vec3::zeros()],
+            &[],
+            1e-4,
+        );
     }
 
     /// Catches energy bookkeeping errors (springs, stops, friction loss).
