@@ -229,3 +229,80 @@ pub fn scenario_modes(
         hunting,
     })
 }
+
+/// The linear critical speed, or why there is none in the range.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Critical {
+    /// Critical speed [m/s] (None: no crossing in the range).
+    pub speed_m_s: Option<f64>,
+    /// Hunting frequency at the critical speed [Hz].
+    pub frequency_hz: Option<f64>,
+    /// What was found.
+    pub note: String,
+}
+
+/// Real part and frequency of the least-damped hunting mode of `s` at speed `v`.
+fn hunting_real(
+    s: &crate::scenario::Scenario,
+    friction: FrictionTreatment,
+    v: f64,
+) -> Result<Option<(f64, f64)>, String> {
+    let mut s = s.clone();
+    s.speed = crate::track::frame::SpeedProfile::Constant { speed: v };
+    let r = scenario_modes(&s, friction).map_err(|e| format!("at {v} m/s: {e}"))?;
+    Ok(r.hunting.map(|m| (m.real, m.frequency_hz)))
+}
+
+/// Linear critical speed of a scenario's vehicle in [lo, hi]: bisection to 0.1 m/s of
+/// the speed where the least-damped hunting mode's real part crosses zero.
+pub fn linear_critical_speed(
+    s: &crate::scenario::Scenario,
+    friction: FrictionTreatment,
+    lo: f64,
+    hi: f64,
+) -> Result<Critical, String> {
+    let none = |note: String| Critical {
+        speed_m_s: None,
+        frequency_hz: None,
+        note,
+    };
+    let (Some((r_lo, _)), Some((r_hi, _))) = (
+        hunting_real(s, friction, lo)?,
+        hunting_real(s, friction, hi)?,
+    ) else {
+        return Ok(none(
+            "no hunting mode identified at an end of the range".into(),
+        ));
+    };
+    if r_lo >= 0.0 {
+        return Ok(none(format!(
+            "already unstable at {lo} m/s (Re = {r_lo:.4} 1/s)"
+        )));
+    }
+    if r_hi < 0.0 {
+        return Ok(none(format!(
+            "still stable at {hi} m/s (Re = {r_hi:.4} 1/s)"
+        )));
+    }
+    let (mut lo, mut hi) = (lo, hi);
+    let mut f = f64::NAN;
+    while hi - lo > 0.1 {
+        let mid = 0.5 * (lo + hi);
+        match hunting_real(s, friction, mid)? {
+            Some((re, fr)) => {
+                if re < 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+                f = fr;
+            }
+            None => return Ok(none(format!("hunting mode lost at {mid:.2} m/s"))),
+        }
+    }
+    Ok(Critical {
+        speed_m_s: Some(0.5 * (lo + hi)),
+        frequency_hz: Some(f),
+        note: "least-damped hunting mode's real part crosses zero".into(),
+    })
+}

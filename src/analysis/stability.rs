@@ -2,15 +2,24 @@
 //! displacement history after an impulse, and the bracket-and-bisect search for the
 //! critical speed over runs at different speeds (`docs/stability.md`).
 //!
-//! **Criterion** (objective, documented): after the impulse, take the half-cycle peaks
-//! A_k = max |y| between successive zero crossings of y and fit ln A_k against distance
+//! **Criterion** (objective, documented): after the impulse, remove the mean offset ȳ of
+//! the later half of the record (a wheelset resting against a flange or held off-centre by
+//! friction is not oscillating), take the half-cycle peaks A_k = max |y − ȳ| between
+//! successive crossings of ȳ and fit ln A_k against distance
 //! over the later half of the peaks: the slope δ [1/m] is the decay rate. A run is
 //! *stable* when the oscillation has died out (the final amplitude, max |y| over the last
-//! 10 % of the distance, is below `dead_amplitude`) or when it still decays
+//! 10 % of the distance about ȳ, is below `dead_amplitude`) or when it still decays
 //! (δ < −`min_decay_rate`). A limit cycle (δ ≈ 0 at a finite amplitude) and a growing
 //! oscillation (δ > 0) are unstable. `min_decay_rate` = 2e-5 1/m (an e-fold in 50 km,
 //! longer than any run) separates a slow linear decay just below the critical speed from
 //! a saturated limit cycle.
+//!
+//! **Hunting criterion** (`hunting_amplitude`, the study's tables): a vehicle with friction
+//! dampers settles after the impulse into small self-sustained oscillations (the Y25's
+//! sidebearers: 1–3 mm, with a small ΣY) long before it hunts flange to flange. With
+//! `hunting_amplitude = Some(a)` a run is unstable when its final amplitude reaches `a`
+//! (default 4 mm, 80 % of the 5 mm flangeway clearance of the conicity level), and the
+//! small cycles count as stable; the decay rate is still reported.
 
 use std::collections::BTreeMap;
 
@@ -23,7 +32,31 @@ pub struct DecayCriterion {
     pub dead_amplitude: f64,
     /// Decay rate below −this counts as decaying [1/m].
     pub min_decay_rate: f64,
+    /// When set, the verdict is the hunting criterion: unstable when the final amplitude
+    /// reaches this value [m] (a limit cycle reaching the flange).
+    pub hunting_amplitude: Option<f64>,
 }
+
+impl DecayCriterion {
+    /// The hunting criterion at `amplitude` [m], the dead amplitude as the default.
+    pub fn hunting(amplitude: f64) -> Self {
+        Self {
+            hunting_amplitude: Some(amplitude),
+            ..Self::default()
+        }
+    }
+
+    /// Verdict on a final amplitude and decay rate.
+    pub fn stable(&self, final_amplitude: f64, decay_rate: f64) -> bool {
+        match self.hunting_amplitude {
+            Some(a) => final_amplitude < a,
+            None => final_amplitude < self.dead_amplitude || decay_rate < -self.min_decay_rate,
+        }
+    }
+}
+
+/// Default amplitude of the hunting criterion [m] (`docs/stability.md` §1).
+pub const HUNTING_AMPLITUDE: f64 = 4e-3;
 
 impl Default for DecayCriterion {
     /// 0.1 mm and 2e-5 1/m.
@@ -31,6 +64,7 @@ impl Default for DecayCriterion {
         Self {
             dead_amplitude: 1e-4,
             min_decay_rate: 2e-5,
+            hunting_amplitude: None,
         }
     }
 }
@@ -40,8 +74,10 @@ impl Default for DecayCriterion {
 pub struct DecayMeasure {
     /// Largest |y| after the impulse [m].
     pub peak_amplitude_m: f64,
-    /// Largest |y| over the last 10 % of the distance [m].
+    /// Largest |y − ȳ| over the last 10 % of the distance [m].
     pub final_amplitude_m: f64,
+    /// Mean offset ȳ of the later half of the record [m].
+    pub offset_m: f64,
     /// Decay rate δ of the half-cycle peaks over the later half [1/m] (NaN: too few peaks).
     pub decay_rate_per_m: f64,
     /// Frequency of the oscillation from zero crossings over the later half [Hz] (NaN: none).
@@ -50,6 +86,19 @@ pub struct DecayMeasure {
     pub wavelength_m: f64,
     /// The verdict of the criterion.
     pub stable: bool,
+    /// EN 14363 stability quantity: the largest 100 m sliding rms of ΣY over the wheelsets
+    /// after the impulse [N] (NaN: not measured, or the run shorter than 100 m).
+    pub sum_y_rms_n: f64,
+    /// Its limit, half the Prud'homme limit of the mean static axle load [N] (NaN: none).
+    pub sum_y_rms_limit_n: f64,
+}
+
+impl DecayMeasure {
+    /// EN 14363 verdict: the sliding rms of ΣY below its limit (`None`: not measured).
+    pub fn en14363_stable(&self) -> Option<bool> {
+        (self.sum_y_rms_n.is_finite() && self.sum_y_rms_limit_n.is_finite())
+            .then_some(self.sum_y_rms_n < self.sum_y_rms_limit_n)
+    }
 }
 
 /// Decay measure of y(s) sampled at times t and distances s, from distance `s_from` on.
@@ -72,13 +121,18 @@ pub fn decay_measure(
         return DecayMeasure {
             peak_amplitude_m: nan,
             final_amplitude_m: nan,
+            offset_m: nan,
             decay_rate_per_m: nan,
             frequency_hz: nan,
             wavelength_m: nan,
             stable: false,
+            sum_y_rms_n: nan,
+            sum_y_rms_limit_n: nan,
         };
     }
     let peak = y[..n].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let offset = y[n / 2..n].iter().sum::<f64>() / (n - n / 2) as f64;
+    let y: Vec<f64> = y[..n].iter().map(|v| v - offset).collect();
     let s_last = s[n - 1] - 0.1 * (s[n - 1] - s[0]);
     let last = y[..n]
         .iter()
@@ -137,7 +191,7 @@ pub fn decay_measure(
     } else {
         (nan, nan)
     };
-    let stable = last < c.dead_amplitude || decay < -c.min_decay_rate;
+    let stable = c.stable(last, decay);
     DecayMeasure {
         peak_amplitude_m: peak,
         final_amplitude_m: last,
@@ -145,6 +199,9 @@ pub fn decay_measure(
         frequency_hz: freq,
         wavelength_m: wl,
         stable,
+        offset_m: offset,
+        sum_y_rms_n: nan,
+        sum_y_rms_limit_n: nan,
     }
 }
 
@@ -315,10 +372,13 @@ pub fn scenario_critical_speed(
                 let m = DecayMeasure {
                     peak_amplitude_m: f64::INFINITY,
                     final_amplitude_m: f64::INFINITY,
+                    offset_m: f64::NAN,
                     decay_rate_per_m: f64::INFINITY,
                     frequency_hz: f64::NAN,
                     wavelength_m: f64::NAN,
                     stable: false,
+                    sum_y_rms_n: f64::INFINITY,
+                    sum_y_rms_limit_n: f64::NAN,
                 };
                 progress(v, &m);
                 return Ok(m);
@@ -336,9 +396,117 @@ pub fn scenario_critical_speed(
             .find(|(_, tt)| **tt >= after)
             .map(|(s, _)| *s)
             .unwrap_or(0.0);
-        let m = decay_measure(&t, &sv, &y, s_from, &st.criterion);
+        let mut m = decay_measure(&t, &sv, &y, s_from, &st.criterion);
+        // EN 14363: sliding rms of ΣY over 100 m after the impulse, against half the
+        // Prud'homme limit of the mean static axle load
+        let k0 = sv.partition_point(|x| *x < s_from);
+        let mut rms = f64::NAN;
+        for w in &r.wheelsets {
+            if let Some(j) = h.index(&format!("sum_y{}_n", w.index)) {
+                let q = sliding_rms_max(&sv[k0..], &h.column(j)[k0..], 100.0);
+                if q.is_finite() {
+                    rms = if rms.is_finite() { rms.max(q) } else { q };
+                }
+            }
+        }
+        let axles = r.wheelsets.len().max(1) as f64;
+        m.sum_y_rms_n = rms;
+        m.sum_y_rms_limit_n = 0.5 * prudhomme_limit(r.static_sum_q_n / axles, 0.85);
         progress(v, &m);
         Ok(m)
     };
     search_critical_speed(run_at, st.start, st.step, st.range, st.tolerance)
+}
+
+/// Result of the ramp-down method (issue 9 §1): the vehicle hunts at the start speed and
+/// decelerates slowly; the nonlinear critical speed is where the hunting dies.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RampDown {
+    /// Start speed [m/s].
+    pub speed_start_m_s: f64,
+    /// Deceleration [m/s²] (positive).
+    pub deceleration_m_s2: f64,
+    /// Speed at which the half-cycle amplitude of the measured wheelset last fell below
+    /// the hunting amplitude [m/s] (None: it hunted to the end, or never hunted).
+    pub critical_speed_m_s: Option<f64>,
+    /// Whether the vehicle hunted at the start (half-cycle amplitude above the threshold).
+    pub hunting_at_start: bool,
+    /// Half-cycle amplitudes: (speed [m/s], amplitude [m]) at each half-cycle peak.
+    pub envelope: Vec<(f64, f64)>,
+    /// Why there is no critical speed, or how it was found.
+    pub note: String,
+}
+
+/// Ramp-down method: run `base` from `speed_start` decelerating at `deceleration` down to
+/// `speed_end` after its impulse; the half-cycle peaks |y − ȳ| of wheelset `wheelset`
+/// (ȳ the mean of the whole record) give the envelope against speed, and the critical
+/// speed is the speed of the first half-cycle peak after which every peak stays below
+/// `amplitude`.
+pub fn ramp_down(
+    base: &crate::scenario::Scenario,
+    wheelset: u32,
+    speed_start: f64,
+    speed_end: f64,
+    deceleration: f64,
+    amplitude: f64,
+) -> Result<RampDown, String> {
+    if !(speed_start > speed_end && speed_end > 0.0 && deceleration > 0.0) {
+        return Err(format!(
+            "need speed_start > speed_end > 0 and a positive deceleration, got {speed_start}, \
+             {speed_end}, {deceleration}"
+        ));
+    }
+    let mut s = base.clone();
+    s.speed = crate::track::frame::SpeedProfile::Ramp {
+        speed_start,
+        acceleration: -deceleration,
+    };
+    s.duration = (speed_start - speed_end) / deceleration;
+    let r = crate::analysis::running::run(&s, &mut |_| {}).map_err(|e| e.to_string())?;
+    let h = r.history("wheelsets").ok_or("no wheelset history")?;
+    let k = h
+        .index(&format!("y{wheelset}_m"))
+        .ok_or_else(|| format!("no wheelset {wheelset}"))?;
+    let (t, y) = (h.column(0), h.column(k));
+    let after = s.impulse.as_ref().map_or(0.0, |i| i.start + i.duration);
+    let k0 = t.partition_point(|x| *x < after);
+    let (t, y) = (&t[k0..], &y[k0..]);
+    let mean = y.iter().sum::<f64>() / y.len().max(1) as f64;
+    let mut envelope = Vec::new();
+    let mut best = (0.0f64, 0.0f64);
+    for j in 1..y.len() {
+        let (a, b) = (y[j - 1] - mean, y[j] - mean);
+        if b.abs() > best.0 {
+            best = (b.abs(), t[j]);
+        }
+        if (a < 0.0) != (b < 0.0) {
+            if best.0 > 0.0 {
+                envelope.push((speed_start - deceleration * best.1, best.0));
+            }
+            best = (0.0, t[j]);
+        }
+    }
+    let hunting_at_start = envelope.iter().take(4).any(|(_, a)| *a >= amplitude);
+    let last_hunting = envelope.iter().rposition(|(_, a)| *a >= amplitude);
+    let failed = r.failure.as_ref().map(|f| f.reason.clone());
+    let (critical, note) = match (failed, last_hunting) {
+        (Some(f), _) => (None, format!("the run failed: {f}")),
+        (None, None) => (None, "no hunting at the start speed".to_string()),
+        (None, Some(j)) if j + 1 >= envelope.len() => {
+            (None, format!("still hunting at {speed_end} m/s"))
+        }
+        (None, Some(j)) => (
+            Some(envelope[j + 1].0),
+            "speed of the first half-cycle after the last one above the hunting amplitude"
+                .to_string(),
+        ),
+    };
+    Ok(RampDown {
+        speed_start_m_s: speed_start,
+        deceleration_m_s2: deceleration,
+        critical_speed_m_s: critical,
+        hunting_at_start,
+        envelope,
+        note,
+    })
 }

@@ -7,7 +7,9 @@ use anyhow::Result;
 
 use super::run::{scenario_for, Args as RunArgs, ContactArg};
 use super::wagon::Load;
-use crate::analysis::eigen::{scenario_modes, EigenResult, FrictionTreatment};
+use crate::analysis::eigen::{
+    linear_critical_speed, scenario_modes, Critical, EigenResult, FrictionTreatment,
+};
 use crate::error::InputError;
 use crate::track::frame::SpeedProfile;
 
@@ -36,6 +38,13 @@ pub struct Args {
     /// 0.1 m/s between these speeds [m/s].
     #[arg(long, num_args = 2, value_names = ["V_MIN", "V_MAX"], allow_negative_numbers = true)]
     pub critical: Option<Vec<f64>>,
+    /// Root locus: the modes at speeds from V_MIN to V_MAX in steps of STEP [m/s], written
+    /// as root_locus.svg, damping.svg and locus.csv into --out.
+    #[arg(long, num_args = 3, value_names = ["V_MIN", "V_MAX", "STEP"], allow_negative_numbers = true, requires = "out")]
+    pub locus: Option<Vec<f64>>,
+    /// Directory of the root-locus files.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
     /// Print every mode (default: oscillatory modes up to 30 Hz).
     #[arg(long)]
     pub all: bool,
@@ -60,11 +69,82 @@ fn scenario(a: &Args, speed: Option<f64>) -> Result<crate::scenario::Scenario> {
     scenario_for(&ra)
 }
 
-/// Hunting real part at speed v (None: no hunting mode identified).
-fn hunting_real(a: &Args, v: f64) -> Result<Option<(f64, f64)>> {
-    let s = scenario(a, Some(v))?;
-    let r = scenario_modes(&s, a.friction).map_err(|e| anyhow::anyhow!("at {v} m/s: {e}"))?;
-    Ok(r.hunting.map(|m| (m.real, m.frequency_hz)))
+/// The linear critical speed of the command's scenario in [lo, hi].
+fn critical_speed(a: &Args, lo: f64, hi: f64) -> Result<Critical> {
+    let s = scenario(a, None)?;
+    linear_critical_speed(&s, a.friction, lo, hi).map_err(|e| anyhow::anyhow!(e))
+}
+
+/// Most speeds of a root locus.
+const MAX_LOCUS_SPEEDS: f64 = 400.0;
+
+/// `--locus`: modes over a speed range, charts and a CSV (`docs/stability.md` §2).
+fn locus(a: &Args, (lo, hi, step): (f64, f64, f64), dir: &std::path::Path) -> Result<()> {
+    use crate::report::plot::{Chart, Series};
+    if !(lo.is_finite()
+        && hi.is_finite()
+        && step.is_finite()
+        && 0.0 < lo
+        && lo < hi
+        && hi <= crate::scenario::MAX_SPEED
+        && step > 0.0
+        && (hi - lo) / step <= MAX_LOCUS_SPEEDS)
+    {
+        return Err(InputError::new(
+            CLI,
+            "--locus",
+            format!(
+                "need 0 < V_MIN < V_MAX ≤ {} m/s and at most {MAX_LOCUS_SPEEDS} steps, got {lo} {hi} {step}",
+                crate::scenario::MAX_SPEED
+            ),
+        )
+        .into());
+    }
+    let n = ((hi - lo) / step).floor() as usize + 1;
+    let mut roots = Vec::new();
+    let mut hunting = Vec::new();
+    let mut csv = String::from("speed_m_s,real_1_s,frequency_hz,damping_ratio,hunting,dominant\n");
+    for k in 0..n {
+        let v = lo + k as f64 * step;
+        let r = scenario_modes(&scenario(a, Some(v))?, a.friction)
+            .map_err(|e| anyhow::anyhow!("root locus at {v} m/s: {e}"))?;
+        for m in r
+            .modes
+            .iter()
+            .filter(|m| m.imag > 0.1 && m.frequency_hz <= 15.0)
+        {
+            roots.push((m.real, m.frequency_hz));
+            let is_h = r.hunting.as_ref().is_some_and(|h| h == m);
+            csv += &format!(
+                "{v},{},{},{},{},{}\n",
+                m.real,
+                m.frequency_hz,
+                m.damping_ratio,
+                is_h,
+                m.dominant.first().map_or("", |d| d.0.as_str())
+            );
+        }
+        if let Some(h) = &r.hunting {
+            hunting.push((v, h.damping_ratio));
+        }
+    }
+    std::fs::create_dir_all(dir)?;
+    std::fs::write(dir.join("locus.csv"), csv)?;
+    Chart::new(
+        format!("Root locus {lo}–{hi} m/s (friction {:?})", a.friction),
+        "real part [1/s]",
+        "frequency [Hz]",
+    )
+    .with(Series::points("modes up to 15 Hz", roots))
+    .write_svg(&dir.join("root_locus.svg"))?;
+    Chart::new(
+        "Damping ratio of the least-damped hunting mode",
+        "speed [m/s]",
+        "damping ratio [-]",
+    )
+    .with(Series::line("hunting mode", hunting))
+    .write_svg(&dir.join("damping.svg"))?;
+    Ok(())
 }
 
 /// Run `raildyn eigen`.
@@ -77,6 +157,9 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
     }
     let r = scenario_modes(&s, a.friction)
         .map_err(|e| anyhow::anyhow!("eigen analysis failed: {e}"))?;
+    if let (Some(l), Some(dir)) = (&a.locus, &a.out) {
+        locus(&a, (l[0], l[1], l[2]), dir)?;
+    }
     let critical = match &a.critical {
         None => None,
         Some(v) => {
@@ -110,66 +193,6 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
         super::print_out(&text(&r, a.all, critical.as_ref()))?;
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// The linear critical speed, or why there is none in the range.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct Critical {
-    /// Critical speed [m/s] (None: no crossing in the range).
-    pub speed_m_s: Option<f64>,
-    /// Hunting frequency at the critical speed [Hz].
-    pub frequency_hz: Option<f64>,
-    /// What was found.
-    pub note: String,
-}
-
-fn critical_speed(a: &Args, lo: f64, hi: f64) -> Result<Critical> {
-    let (Some((r_lo, _)), Some((r_hi, _))) = (hunting_real(a, lo)?, hunting_real(a, hi)?) else {
-        return Ok(Critical {
-            speed_m_s: None,
-            frequency_hz: None,
-            note: "no hunting mode identified at an end of the range".into(),
-        });
-    };
-    if r_lo >= 0.0 || r_hi < 0.0 {
-        let note = if r_lo >= 0.0 {
-            format!("already unstable at {lo} m/s (Re = {r_lo:.4} 1/s)")
-        } else {
-            format!("still stable at {hi} m/s (Re = {r_hi:.4} 1/s)")
-        };
-        return Ok(Critical {
-            speed_m_s: None,
-            frequency_hz: None,
-            note,
-        });
-    }
-    let (mut lo, mut hi) = (lo, hi);
-    let mut f = f64::NAN;
-    while hi - lo > 0.1 {
-        let mid = 0.5 * (lo + hi);
-        match hunting_real(a, mid)? {
-            Some((re, fr)) if re < 0.0 => {
-                lo = mid;
-                f = fr;
-            }
-            Some((_, fr)) => {
-                hi = mid;
-                f = fr;
-            }
-            None => {
-                return Ok(Critical {
-                    speed_m_s: None,
-                    frequency_hz: None,
-                    note: format!("hunting mode lost at {mid:.2} m/s"),
-                })
-            }
-        }
-    }
-    Ok(Critical {
-        speed_m_s: Some(0.5 * (lo + hi)),
-        frequency_hz: Some(f),
-        note: "least-damped hunting mode's real part crosses zero".into(),
-    })
 }
 
 fn text(r: &EigenResult, all: bool, c: Option<&Critical>) -> String {
