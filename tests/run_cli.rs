@@ -405,7 +405,15 @@ fn curving_runs_one_curve_and_rejects_unknown_radii() {
 #[test]
 fn stability_brackets_the_critical_speed() {
     let out = raildyn()
-        .args(["stability", "--duration", "4", "--json"])
+        .args([
+            "stability",
+            "--duration",
+            "6",
+            "--start",
+            "55",
+            "10",
+            "--json",
+        ])
         .output()
         .unwrap();
     assert!(
@@ -417,6 +425,8 @@ fn stability_brackets_the_critical_speed() {
     let lo = j["search"]["bracket"][0].as_f64().unwrap();
     let hi = j["search"]["bracket"][1].as_f64().unwrap();
     assert!(hi > lo && hi - lo <= 0.25 + 1e-9, "{lo} {hi}");
+    // the seed's tare critical speed is 65 m/s (Table 4.4)
+    assert!(lo > 0.8 * 65.0 && hi < 1.2 * 65.0, "{lo} {hi}");
     for r in j["search"]["runs"].as_array().unwrap() {
         let (v, stable) = (r[0].as_f64().unwrap(), r[1]["stable"].as_bool().unwrap());
         assert_eq!(

@@ -7,5 +7,6 @@ pub mod post;
 pub mod running;
 pub mod slant;
 pub mod stability;
+pub mod stability_study;
 pub mod statics;
 pub mod track_statics;

@@ -7,7 +7,10 @@ use anyhow::Result;
 
 use super::run::{scenario_for, Args as RunArgs, ContactArg};
 use super::wagon::Load;
-use crate::analysis::stability::{scenario_critical_speed, DecayCriterion, SearchSettings};
+use crate::analysis::stability::{
+    scenario_critical_speed, DecayCriterion, SearchSettings, HUNTING_AMPLITUDE,
+};
+use crate::analysis::stability_study::{self as study, Study, StudySettings};
 use crate::error::InputError;
 
 /// Flags of `raildyn stability`.
@@ -29,22 +32,246 @@ pub struct Args {
     #[arg(
         long,
         value_name = "S",
-        default_value_t = 6.0,
+        default_value_t = 8.0,
         allow_negative_numbers = true
     )]
     pub duration: f64,
     /// Speed range of the search [m/s].
-    #[arg(long, num_args = 2, value_names = ["V_MIN", "V_MAX"], default_values_t = [5.0, 60.0], allow_negative_numbers = true)]
+    #[arg(long, num_args = 2, value_names = ["V_MIN", "V_MAX"], default_values_t = [5.0, 100.0], allow_negative_numbers = true)]
     pub range: Vec<f64>,
     /// First speed and bracketing step [m/s].
-    #[arg(long, num_args = 2, value_names = ["V_START", "STEP"], default_values_t = [20.0, 5.0], allow_negative_numbers = true)]
+    #[arg(long, num_args = 2, value_names = ["V_START", "STEP"], default_values_t = [40.0, 10.0], allow_negative_numbers = true)]
     pub start: Vec<f64>,
+    /// Stability criterion of the transient runs.
+    #[arg(long, value_enum, default_value = "hunting")]
+    pub criterion: CriterionArg,
+    /// Final amplitude that counts as hunting (criterion `hunting`) [mm].
+    #[arg(long, value_name = "MM", default_value_t = HUNTING_AMPLITUDE * 1e3)]
+    pub hunting_amplitude: f64,
+    /// Run the study's tables instead of one search (seed Tables 4.3–4.7, Fig. 4.3).
+    #[arg(long, value_enum)]
+    pub study: Option<StudyArg>,
+    /// Load cases of the study.
+    #[arg(long = "loads", value_enum, default_value = "both")]
+    pub loads: LoadsArg,
+    /// Run only every N-th case of the study, starting at the K-th (K/N, 1-based).
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Write the study's results (study.json, tables.md) into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
 }
 
+/// Stability criterion (`docs/stability.md` §1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CriterionArg {
+    /// Unstable when the final amplitude reaches `--hunting-amplitude` (flange-to-flange).
+    Hunting,
+    /// Unstable unless the oscillation dies out or still decays (linear onset).
+    Decay,
+}
+
+/// Which tables `--study` runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum StudyArg {
+    /// Every table and Fig. 4.3.
+    All,
+    /// Tables 4.3/4.4: sidebearer μ and χ, and the Linear column.
+    Friction,
+    /// Table 4.5: equivalent conicity.
+    Conicity,
+    /// Table 4.6: failure of one sidebearer.
+    Failure,
+    /// Table 4.7: a steady lateral acceleration of 1 m/s².
+    Anc,
+    /// Fig. 4.3: critical speed against the impulse peak.
+    Impulse,
+    /// The Lenoir-link friction coefficient.
+    Lenoir,
+    /// The sidebearer pad's shear stiffness K_y in series with its friction.
+    Ky,
+    /// The ramp-down method on the baseline (from V_MAX of --range down to V_MIN).
+    Ramp,
+}
+
+/// Load cases of a study.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LoadsArg {
+    /// Tare only.
+    Tare,
+    /// Laden only.
+    Laden,
+    /// Both.
+    Both,
+}
+
 const CLI: &str = "<command line>";
+
+fn criterion(a: &Args) -> Result<DecayCriterion> {
+    Ok(match a.criterion {
+        CriterionArg::Decay => DecayCriterion::default(),
+        CriterionArg::Hunting => {
+            let mm = a.hunting_amplitude;
+            if !(mm.is_finite() && mm > 0.0 && mm <= 100.0) {
+                return Err(InputError::new(
+                    CLI,
+                    "--hunting-amplitude",
+                    format!("must be in (0, 100] mm, got {mm}"),
+                )
+                .into());
+            }
+            DecayCriterion::hunting(mm * 1e-3)
+        }
+    })
+}
+
+fn parse_shard(text: &str) -> Result<(usize, usize)> {
+    let bad = || {
+        InputError::new(
+            CLI,
+            "--shard",
+            format!("must be K/N with 1 ≤ K ≤ N ≤ 10000, got {text:?}"),
+        )
+    };
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if !(1 <= k && k <= n && n <= 10_000) {
+        return Err(bad().into());
+    }
+    Ok((k, n))
+}
+
+/// `--study`: the study's cases in parallel, tables beside the seed's values.
+fn run_study(a: &Args, which: StudyArg, search: SearchSettings) -> Result<ExitCode> {
+    let which = match which {
+        StudyArg::All => Study::All,
+        StudyArg::Friction => Study::Friction,
+        StudyArg::Conicity => Study::Conicity,
+        StudyArg::Failure => Study::Failure,
+        StudyArg::Anc => Study::Anc,
+        StudyArg::Impulse => Study::Impulse,
+        StudyArg::Lenoir => Study::Lenoir,
+        StudyArg::Ky => Study::Ky,
+        StudyArg::Ramp => Study::Ramp,
+    };
+    if a.scenario.is_some() {
+        return Err(InputError::new(
+            CLI,
+            "--scenario",
+            "--study runs the embedded y25_<load>_straight scenarios (use --model for another vehicle)",
+        )
+        .into());
+    }
+    let loads: &[&'static str] = match a.loads {
+        LoadsArg::Tare => &["tare"],
+        LoadsArg::Laden => &["laden"],
+        LoadsArg::Both => &["tare", "laden"],
+    };
+    let mut cases = study::cases(which, loads);
+    if let Some(sh) = &a.shard {
+        let (k, n) = parse_shard(sh)?;
+        cases = study::shard(cases, k, n);
+    }
+    // each load case's scenario, built once and checked before the parallel runs
+    let mut bases = Vec::new();
+    for &load in loads {
+        let ra = RunArgs {
+            scenario: None,
+            load: if load == "tare" {
+                Load::Tare
+            } else {
+                Load::Laden
+            },
+            model: a.model.clone(),
+            speed: None,
+            contact: a.contact,
+            duration: Some(a.duration),
+            json: false,
+            out: None,
+        };
+        bases.push((load, scenario_for(&ra)?));
+    }
+    let base = |load: &str| -> std::result::Result<crate::scenario::Scenario, String> {
+        bases
+            .iter()
+            .find(|(l, _)| *l == load)
+            .map(|(_, s)| s.clone())
+            .ok_or_else(|| format!("no scenario for load {load}"))
+    };
+    let settings = StudySettings {
+        search,
+        eigen_range: (search.range.0, search.range.1),
+    };
+    let bars = super::progress::Bars::new();
+    let pb = bars.bar("stability study");
+    pb.set_length(cases.len() as u64);
+    let results = study::run_cases(&cases, &base, &settings, &|_| pb.inc(1));
+    pb.finish_and_clear();
+    let tables = study::tables(&results);
+    let j = serde_json::json!({
+        "settings": settings,
+        "tables": tables,
+        "impulse": study::impulse_rows(&results),
+        "cases": results,
+    });
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir)?;
+        std::fs::write(
+            dir.join("study.json"),
+            serde_json::to_string_pretty(&j)? + "\n",
+        )?;
+        std::fs::write(dir.join("tables.md"), study::markdown(&results))?;
+        let rows = study::impulse_rows(&results);
+        if !rows.is_empty() {
+            let mut c = crate::report::plot::Chart::new(
+                "Fig. 4.3: critical speed against the impulse peak (transient runs)",
+                "impulse peak [kN]",
+                "critical speed [m/s]",
+            );
+            for load in loads {
+                let pts: Vec<(f64, f64)> = rows
+                    .iter()
+                    .filter(|r| r.load == *load)
+                    .filter_map(|r| r.critical_speed_m_s.map(|v| (r.impulse_n / 1e3, v)))
+                    .collect();
+                if !pts.is_empty() {
+                    c = c.with(crate::report::plot::Series::line(
+                        format!("raildyn, {load}"),
+                        pts,
+                    ));
+                }
+            }
+            // the seed's chosen impulses and its critical speeds at them (Tables 4.3/4.4)
+            c = c.with(crate::report::plot::Series::crosses(
+                "seed: laden 100 kN, tare 25 kN",
+                vec![(100.0, 61.0), (25.0, 65.0)],
+            ));
+            c.write_svg(&dir.join("fig4_3_impulse.svg"))?;
+        }
+    }
+    if a.json {
+        super::print_out(&(serde_json::to_string_pretty(&j)? + "\n"))?;
+    } else {
+        super::print_out(&study::markdown(&results))?;
+    }
+    let failed = results
+        .iter()
+        .filter(|r| r.critical_speed_m_s.is_none())
+        .count();
+    if failed > 0 {
+        eprintln!(
+            "raildyn: note: {failed} of {} cases found no critical speed (see their notes)",
+            results.len()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
 
 /// Run `raildyn stability`.
 pub fn run_cmd(a: Args) -> Result<ExitCode> {
@@ -100,8 +327,11 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
         start: v0,
         step,
         tolerance: 0.25,
-        criterion: DecayCriterion::default(),
+        criterion: criterion(&a)?,
     };
+    if let Some(which) = a.study {
+        return run_study(&a, which, st);
+    }
     let bars = super::progress::Bars::new();
     let pb = bars.bar("critical speed");
     let mut runs = 0u64;

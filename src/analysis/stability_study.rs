@@ -1,0 +1,754 @@
+//! The study's running-stability tables (seed §4.2, Tables 4.3–4.7, Fig. 4.3): cases as
+//! variants of a load case's straight-track scenario, each a critical-speed search by
+//! transient runs (or an eigenvalue analysis), run in parallel; results beside the seed's
+//! values (`docs/stability.md` §4).
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::eigen::{linear_critical_speed, FrictionTreatment};
+use super::stability::{scenario_critical_speed, DecayMeasure, SearchSettings, SpeedSearch};
+use crate::scenario::Scenario;
+
+/// Which part of the study to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Study {
+    /// Every table and the impulse figure.
+    All,
+    /// Tables 4.3/4.4 (sidebearer μ, χ, and the Linear column).
+    Friction,
+    /// Table 4.5 (equivalent conicity).
+    Conicity,
+    /// Table 4.6 (failure of one sidebearer).
+    Failure,
+    /// Table 4.7 (a steady lateral acceleration).
+    Anc,
+    /// Fig. 4.3 (critical speed against the impulse peak).
+    Impulse,
+    /// The Lenoir-link friction (the seed's claim that it does not matter).
+    Lenoir,
+    /// The sidebearer pad's shear stiffness K_y = 380 kN/m in series with its friction.
+    Ky,
+    /// The ramp-down method on the baseline.
+    Ramp,
+}
+
+/// How a case finds its critical speed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Transient runs after the impulse, bracket and bisect.
+    Transient,
+    /// Eigenvalues, friction removed.
+    EigenRemoved,
+    /// Eigenvalues, friction as viscous dampers of slope χ.
+    EigenViscous,
+    /// Ramp-down: hunting at the top of the speed range, decelerating at
+    /// [`RAMP_DECELERATION`] until the hunting dies.
+    RampDown,
+}
+
+/// Deceleration of the ramp-down cases [m/s²].
+pub const RAMP_DECELERATION: f64 = 0.5;
+
+/// What a case changes in its load case's scenario (`None`: as the scenario).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct Variant {
+    /// Friction coefficient of every sidebearer friction element [-].
+    pub sidebearer_mu: Option<f64>,
+    /// χ of every sidebearer friction element [N·s/m].
+    pub sidebearer_chi: Option<f64>,
+    /// Friction coefficient of the first sidebearer only (a failed one) [-].
+    pub failed_sidebearer_mu: Option<f64>,
+    /// Equivalent conicity of the contact [-].
+    pub conicity: Option<f64>,
+    /// Steady lateral acceleration on straight track [m/s²].
+    pub lateral_acceleration: Option<f64>,
+    /// Peak of the lateral impulse [N].
+    pub impulse_peak: Option<f64>,
+    /// Friction coefficient of the Lenoir axle boxes' faces [-].
+    pub lenoir_mu: Option<f64>,
+    /// Shear stiffness of the sidebearer pads in series with their friction [N/m]: each
+    /// sidebearer `friction_surface` becomes a `friction_spring` (Table 3.4 K_y).
+    pub sidebearer_shear_stiffness: Option<f64>,
+}
+
+/// Table 3.4: the sidebearer's K_y [N/m].
+pub const SIDEBEARER_KY: f64 = 380e3;
+
+/// One case of the study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Case {
+    /// Table (or figure) name: "4.3", …, "fig4.3", "lenoir".
+    pub table: &'static str,
+    /// Load case: "tare" or "laden".
+    pub load: &'static str,
+    /// What the case changes.
+    pub variant: Variant,
+    /// Method.
+    pub method: Method,
+    /// The seed's critical speed for this case [m/s] (None: not printed).
+    pub seed_m_s: Option<f64>,
+}
+
+/// Seed Tables 4.3 (laden) and 4.4 (tare): critical speed [m/s] for χ = 3.5e6 and 7.5e5
+/// against μ = 0.4, 0.3, 0.1, 0.05, 0; the Linear column (laden 23.55, tare 25). The
+/// printed header repeats 0.4; the six columns are μ = 0.4, 0.3, 0.1, 0.05, 0, Linear.
+const FRICTION_MU: [f64; 5] = [0.4, 0.3, 0.1, 0.05, 0.0];
+const SEED_43: [[f64; 5]; 2] = [
+    [61.0, 54.0, 30.0, 26.0, 22.5],
+    [53.0, 44.0, 29.0, 25.0, 22.5],
+];
+const SEED_44: [[f64; 5]; 2] = [
+    [65.0, 59.0, 37.0, 32.0, 24.0],
+    [58.0, 49.0, 35.0, 31.0, 24.0],
+];
+const CHI: [f64; 2] = [3.5e6, 7.5e5];
+
+/// The cases of a study for the given loads ("tare", "laden").
+pub fn cases(study: Study, loads: &[&'static str]) -> Vec<Case> {
+    let mut out = Vec::new();
+    let want = |s: Study| study == Study::All || study == s;
+    let case = |table, load, variant, method, seed| Case {
+        table,
+        load,
+        variant,
+        method,
+        seed_m_s: seed,
+    };
+    for &load in loads {
+        let laden = load == "laden";
+        if want(Study::Friction) {
+            let (table, seed, linear) = if laden {
+                ("4.3", SEED_43, 23.55)
+            } else {
+                ("4.4", SEED_44, 25.0)
+            };
+            for (c, chi) in CHI.iter().enumerate() {
+                for (k, mu) in FRICTION_MU.iter().enumerate() {
+                    let v = Variant {
+                        sidebearer_mu: Some(*mu),
+                        sidebearer_chi: Some(*chi),
+                        ..Variant::default()
+                    };
+                    out.push(case(table, load, v, Method::Transient, Some(seed[c][k])));
+                }
+            }
+            for m in [Method::EigenRemoved, Method::EigenViscous] {
+                out.push(case(table, load, Variant::default(), m, Some(linear)));
+            }
+        }
+        if want(Study::Conicity) && laden {
+            for (lambda, seed) in [(0.05, 69.0), (0.2, 61.0), (0.35, 57.0)] {
+                let v = Variant {
+                    conicity: Some(lambda),
+                    ..Variant::default()
+                };
+                out.push(case("4.5", load, v, Method::Transient, Some(seed)));
+            }
+        }
+        if want(Study::Failure) {
+            let seeds = if laden {
+                [47.0, 49.0, 61.0]
+            } else {
+                [53.0, 57.0, 65.0]
+            };
+            for (mu, seed) in [
+                (Some(0.01), seeds[0]),
+                (Some(0.7), seeds[1]),
+                (None, seeds[2]),
+            ] {
+                let v = Variant {
+                    failed_sidebearer_mu: mu,
+                    ..Variant::default()
+                };
+                out.push(case("4.6", load, v, Method::Transient, Some(seed)));
+            }
+        }
+        if want(Study::Anc) {
+            let seeds = if laden { [29.0, 61.0] } else { [40.0, 65.0] };
+            for (a, seed) in [(1.0, seeds[0]), (0.0, seeds[1])] {
+                let v = Variant {
+                    lateral_acceleration: Some(a),
+                    ..Variant::default()
+                };
+                out.push(case("4.7", load, v, Method::Transient, Some(seed)));
+            }
+        }
+        if want(Study::Impulse) {
+            for peak_kn in [5.0, 10.0, 25.0, 50.0, 75.0, 100.0, 150.0] {
+                let v = Variant {
+                    impulse_peak: Some(peak_kn * 1e3),
+                    ..Variant::default()
+                };
+                out.push(case("fig4.3", load, v, Method::Transient, None));
+            }
+        }
+        if want(Study::Ramp) {
+            // the ramp-down estimate of the baseline (μ = 0.4, χ = 3.5e6)
+            let seed = if laden { SEED_43[0][0] } else { SEED_44[0][0] };
+            out.push(case(
+                "ramp",
+                load,
+                Variant::default(),
+                Method::RampDown,
+                Some(seed),
+            ));
+        }
+        if want(Study::Ky) {
+            for k in [None, Some(SIDEBEARER_KY)] {
+                let v = Variant {
+                    sidebearer_shear_stiffness: k,
+                    ..Variant::default()
+                };
+                out.push(case("ky", load, v, Method::Transient, None));
+            }
+        }
+        if want(Study::Lenoir) {
+            for mu in [0.15, 0.3, 0.45] {
+                let v = Variant {
+                    lenoir_mu: Some(mu),
+                    ..Variant::default()
+                };
+                out.push(case("lenoir", load, v, Method::Transient, None));
+            }
+        }
+    }
+    out
+}
+
+/// The scenario of a case: `base` with the variant applied. Fails when the variant names
+/// something the vehicle does not have (no sidebearer or Lenoir friction elements).
+pub fn apply(base: &Scenario, v: &Variant) -> Result<Scenario, String> {
+    let mut s = base.clone();
+    // the run re-assembles the vehicle from its model data: edit the entries (their own
+    // values win over their parameter sets), sidebearers in name order
+    let spec = &mut s.vehicle.spec;
+    if let Some(k) = v.sidebearer_shear_stiffness {
+        let (pads, rest): (Vec<_>, Vec<_>) = std::mem::take(&mut spec.friction_surface)
+            .into_iter()
+            .partition(|e| e.name.contains("sidebearer"));
+        if pads.is_empty() {
+            return Err(format!(
+                "vehicle {} has no sidebearer friction_surface to give a shear stiffness",
+                s.vehicle.source
+            ));
+        }
+        spec.friction_surface = rest;
+        for e in pads {
+            let set = e
+                .type_name
+                .as_ref()
+                .and_then(|t| spec.friction_surface_type.get(t))
+                .cloned()
+                .unwrap_or_default();
+            spec.friction_spring
+                .push(crate::elements::FrictionSpringSpec {
+                    name: e.name,
+                    i: e.i,
+                    j: e.j,
+                    point: e.point,
+                    point_j: e.point_j,
+                    axis: e.axis,
+                    x_axis: e.x_axis,
+                    type_name: None,
+                    stiffness: Some(k),
+                    mu: e.mu.or(set.mu),
+                    chi: e.chi.or(set.chi),
+                    normal_element: e.normal_element.or(set.normal_element),
+                    normal_scale: e.normal_scale.or(set.normal_scale),
+                    normal_force: e.normal_force.or(set.normal_force),
+                });
+        }
+    }
+    let mut sidebearers: Vec<(String, &mut Option<f64>, &mut Option<f64>)> = Vec::new();
+    for e in spec.friction_surface.iter_mut() {
+        if e.name.contains("sidebearer") {
+            sidebearers.push((e.name.clone(), &mut e.mu, &mut e.chi));
+        }
+    }
+    for e in spec.friction_spring.iter_mut() {
+        if e.name.contains("sidebearer") {
+            sidebearers.push((e.name.clone(), &mut e.mu, &mut e.chi));
+        }
+    }
+    sidebearers.sort_by(|a, b| a.0.cmp(&b.0));
+    let wants_sidebearer =
+        v.sidebearer_mu.is_some() || v.sidebearer_chi.is_some() || v.failed_sidebearer_mu.is_some();
+    if wants_sidebearer && sidebearers.is_empty() {
+        return Err(format!(
+            "vehicle {} has no sidebearer friction element (a friction_surface or \
+             friction_spring whose name contains \"sidebearer\")",
+            s.vehicle.source
+        ));
+    }
+    for (n, (_, mu, chi)) in sidebearers.into_iter().enumerate() {
+        if let Some(m) = v.sidebearer_mu {
+            *mu = Some(m);
+        }
+        if let Some(c) = v.sidebearer_chi {
+            *chi = Some(c);
+        }
+        if n == 0 {
+            if let Some(m) = v.failed_sidebearer_mu {
+                *mu = Some(m);
+            }
+        }
+    }
+    if let Some(m) = v.lenoir_mu {
+        if spec.axlebox_lenoir.is_empty() {
+            return Err(format!(
+                "vehicle {} has no Lenoir axle box",
+                s.vehicle.source
+            ));
+        }
+        for e in spec.axlebox_lenoir.iter_mut() {
+            e.mu = Some(m);
+        }
+    }
+    // keep the assembled system in step with the edited data
+    s.vehicle.system = crate::model::validate::assemble(&s.vehicle.spec, &s.vehicle.source)
+        .map_err(|e| e.to_string())?;
+    if let Some(c) = v.conicity {
+        s.contact.conicity = Some(c);
+    }
+    if let Some(a) = v.lateral_acceleration {
+        s.lateral_acceleration = a;
+    }
+    if let Some(p) = v.impulse_peak {
+        match &mut s.impulse {
+            Some(i) => i.peak = p,
+            None => return Err("the scenario has no impulse to scale".into()),
+        }
+    }
+    Ok(s)
+}
+
+/// The result of one case.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CaseResult {
+    /// The case.
+    pub case: Case,
+    /// Critical speed [m/s] (None: not found; see `note`).
+    pub critical_speed_m_s: Option<f64>,
+    /// Hunting frequency: of the lowest unstable run, or the eigenvalue's [Hz].
+    pub frequency_hz: Option<f64>,
+    /// Hunting wavelength of the lowest unstable run [m].
+    pub wavelength_m: Option<f64>,
+    /// Limit-cycle amplitude of the lowest unstable run (its final amplitude) [m].
+    pub limit_cycle_amplitude_m: Option<f64>,
+    /// EN 14363: the highest run speed below every run failing the ΣY-rms criterion [m/s].
+    pub en14363_stable_up_to_m_s: Option<f64>,
+    /// EN 14363: the lowest run speed failing the ΣY-rms criterion [m/s].
+    pub en14363_unstable_from_m_s: Option<f64>,
+    /// Deviation from the seed's value, (ours − seed)/seed [-].
+    pub deviation: Option<f64>,
+    /// Every transient run: speed and measure.
+    pub runs: Vec<(f64, DecayMeasure)>,
+    /// What was found when there is no critical speed, or how it was found.
+    pub note: String,
+}
+
+/// Settings of the study: the transient search (per load case, its criterion) and the
+/// eigenvalue speed range.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StudySettings {
+    /// Transient search.
+    pub search: SearchSettings,
+    /// Speed range of the linear critical speed [m/s].
+    pub eigen_range: (f64, f64),
+}
+
+fn from_search(case: Case, r: Result<SpeedSearch, String>) -> CaseResult {
+    let mut out = CaseResult {
+        case,
+        critical_speed_m_s: None,
+        frequency_hz: None,
+        wavelength_m: None,
+        limit_cycle_amplitude_m: None,
+        en14363_stable_up_to_m_s: None,
+        en14363_unstable_from_m_s: None,
+        deviation: None,
+        runs: Vec::new(),
+        note: String::new(),
+    };
+    match r {
+        Err(e) => out.note = e,
+        Ok(found) => {
+            out.critical_speed_m_s = Some(found.critical_speed);
+            let finite = |x: f64| x.is_finite().then_some(x);
+            if let Some((_, m)) = found.runs.iter().find(|(v, _)| *v >= found.bracket.1) {
+                out.frequency_hz = finite(m.frequency_hz);
+                out.wavelength_m = finite(m.wavelength_m);
+                out.limit_cycle_amplitude_m = finite(m.final_amplitude_m);
+            }
+            let first_fail = found
+                .runs
+                .iter()
+                .find(|(_, m)| m.en14363_stable() == Some(false))
+                .map(|(v, _)| *v);
+            out.en14363_unstable_from_m_s = first_fail;
+            out.en14363_stable_up_to_m_s = found
+                .runs
+                .iter()
+                .filter(|(v, m)| {
+                    m.en14363_stable() == Some(true) && first_fail.is_none_or(|f| *v < f)
+                })
+                .map(|(v, _)| *v)
+                .next_back();
+            out.note = format!(
+                "stable at {:.2}, unstable at {:.2} m/s",
+                found.bracket.0, found.bracket.1
+            );
+            out.runs = found.runs;
+        }
+    }
+    out
+}
+
+/// Run one case on its load case's scenario.
+pub fn run_case(base: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
+    let s = match apply(base, &case.variant) {
+        Ok(s) => s,
+        Err(e) => return from_search(case.clone(), Err(e)),
+    };
+    let mut r = match case.method {
+        Method::Transient => {
+            let found =
+                scenario_critical_speed(&s, &st.search, &mut |_, _| {}).map_err(|e| e.to_string());
+            from_search(case.clone(), found)
+        }
+        Method::RampDown => {
+            let mut out = from_search(case.clone(), Err(String::new()));
+            let amplitude = st
+                .search
+                .criterion
+                .hunting_amplitude
+                .unwrap_or(super::stability::HUNTING_AMPLITUDE);
+            match super::stability::ramp_down(
+                &s,
+                st.search.wheelset,
+                st.search.range.1,
+                st.search.range.0,
+                RAMP_DECELERATION,
+                amplitude,
+            ) {
+                Ok(r) => {
+                    out.critical_speed_m_s = r.critical_speed_m_s;
+                    out.note = format!(
+                        "from {:.1} m/s at −{} m/s²: {}",
+                        r.speed_start_m_s, r.deceleration_m_s2, r.note
+                    );
+                }
+                Err(e) => out.note = e,
+            }
+            out
+        }
+        Method::EigenRemoved | Method::EigenViscous => {
+            let friction = if case.method == Method::EigenRemoved {
+                FrictionTreatment::Removed
+            } else {
+                FrictionTreatment::Viscous
+            };
+            let mut out = from_search(case.clone(), Err(String::new()));
+            match linear_critical_speed(&s, friction, st.eigen_range.0, st.eigen_range.1) {
+                Ok(c) => {
+                    out.critical_speed_m_s = c.speed_m_s;
+                    out.frequency_hz = c.frequency_hz;
+                    out.note = c.note;
+                }
+                Err(e) => out.note = e,
+            }
+            out
+        }
+    };
+    r.deviation = match (r.critical_speed_m_s, r.case.seed_m_s) {
+        (Some(v), Some(seed)) => Some((v - seed) / seed),
+        _ => None,
+    };
+    r
+}
+
+/// Run every case in parallel (rayon); `base(load)` gives a load case's scenario and
+/// `done` is called after each case (from any thread).
+pub fn run_cases(
+    cases: &[Case],
+    base: &(dyn Fn(&str) -> Result<Scenario, String> + Sync),
+    st: &StudySettings,
+    done: &(dyn Fn(&CaseResult) + Sync),
+) -> Vec<CaseResult> {
+    cases
+        .par_iter()
+        .map(|c| {
+            let r = match base(c.load) {
+                Ok(s) => run_case(&s, c, st),
+                Err(e) => from_search(c.clone(), Err(e)),
+            };
+            done(&r);
+            r
+        })
+        .collect()
+}
+
+/// Cases `k`, `k + n`, `k + 2n`, … of a list (shard `k` of `n`, 1-based).
+pub fn shard(cases: Vec<Case>, k: usize, n: usize) -> Vec<Case> {
+    cases
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| i % n == k - 1)
+        .map(|(_, c)| c)
+        .collect()
+}
+
+/// One row of a table in the JSON output.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Row {
+    /// Sidebearer χ [N·s/m] (the model's when the case leaves it).
+    pub chi: Option<f64>,
+    /// Sidebearer μ [-].
+    pub mu: Option<f64>,
+    /// What else the case changes (conicity, failure, acceleration), as text.
+    pub case: String,
+    /// Our critical speed [m/s].
+    pub critical_speed_m_s: Option<f64>,
+    /// The seed's [m/s].
+    pub seed_m_s: Option<f64>,
+    /// Method.
+    pub method: Method,
+}
+
+/// A table of the JSON output.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Table {
+    /// "4.3", …
+    pub name: &'static str,
+    /// Load case.
+    pub load: &'static str,
+    /// Rows in case order.
+    pub rows: Vec<Row>,
+}
+
+/// Short text of what a case changes.
+pub fn describe(c: &Case) -> String {
+    let v = &c.variant;
+    let mut parts = Vec::new();
+    if let Some(mu) = v.sidebearer_mu {
+        parts.push(format!("μ = {mu}"));
+    }
+    if let Some(chi) = v.sidebearer_chi {
+        parts.push(format!("χ = {chi:.2e}"));
+    }
+    if let Some(mu) = v.failed_sidebearer_mu {
+        parts.push(format!("one sidebearer μ = {mu}"));
+    }
+    if let Some(l) = v.conicity {
+        parts.push(format!("λ = {l}"));
+    }
+    if let Some(a) = v.lateral_acceleration {
+        parts.push(format!("a_y = {a} m/s²"));
+    }
+    if let Some(p) = v.impulse_peak {
+        parts.push(format!("impulse {:.0} kN", p / 1e3));
+    }
+    if let Some(mu) = v.lenoir_mu {
+        parts.push(format!("Lenoir μ = {mu}"));
+    }
+    if let Some(k) = v.sidebearer_shear_stiffness {
+        parts.push(format!("sidebearer K_y = {:.0} kN/m in series", k / 1e3));
+    }
+    match c.method {
+        Method::Transient => {}
+        Method::EigenRemoved => parts.push("Linear: eigenvalues, friction removed".into()),
+        Method::RampDown => parts.push("baseline, ramp-down method".into()),
+        Method::EigenViscous => parts.push("Linear: eigenvalues, friction as χ dampers".into()),
+    }
+    if parts.is_empty() {
+        "baseline".into()
+    } else {
+        parts.join(", ")
+    }
+}
+
+/// The results grouped into the study's tables (Fig. 4.3 and the Lenoir check apart).
+pub fn tables(results: &[CaseResult]) -> Vec<Table> {
+    let mut out: Vec<Table> = Vec::new();
+    for r in results.iter().filter(|r| r.case.table.starts_with('4')) {
+        let row = Row {
+            chi: r.case.variant.sidebearer_chi,
+            mu: r.case.variant.sidebearer_mu,
+            case: describe(&r.case),
+            critical_speed_m_s: r.critical_speed_m_s,
+            seed_m_s: r.case.seed_m_s,
+            method: r.case.method,
+        };
+        match out
+            .iter_mut()
+            .find(|t| t.name == r.case.table && t.load == r.case.load)
+        {
+            Some(t) => t.rows.push(row),
+            None => out.push(Table {
+                name: r.case.table,
+                load: r.case.load,
+                rows: vec![row],
+            }),
+        }
+    }
+    out
+}
+
+/// Fig. 4.3 rows: load, impulse peak [N], critical speed [m/s].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ImpulseRow {
+    /// Load case.
+    pub load: &'static str,
+    /// Impulse peak [N].
+    pub impulse_n: f64,
+    /// Critical speed [m/s].
+    pub critical_speed_m_s: Option<f64>,
+}
+
+/// The Fig. 4.3 cases as rows.
+pub fn impulse_rows(results: &[CaseResult]) -> Vec<ImpulseRow> {
+    results
+        .iter()
+        .filter(|r| r.case.table == "fig4.3")
+        .map(|r| ImpulseRow {
+            load: r.case.load,
+            impulse_n: r.case.variant.impulse_peak.unwrap_or(f64::NAN),
+            critical_speed_m_s: r.critical_speed_m_s,
+        })
+        .collect()
+}
+
+/// Every case as Markdown tables, one per table and load, ours beside the seed's.
+pub fn markdown(results: &[CaseResult]) -> String {
+    let mut s = String::new();
+    let mut groups: Vec<(&str, &str)> = Vec::new();
+    for r in results {
+        if !groups.contains(&(r.case.table, r.case.load)) {
+            groups.push((r.case.table, r.case.load));
+        }
+    }
+    let opt = |x: Option<f64>, scale: f64, prec: usize| {
+        x.map_or("—".to_string(), |v| format!("{:.*}", prec, v * scale))
+    };
+    for (table, load) in groups {
+        let title = match table {
+            "fig4.3" => "Fig. 4.3: critical speed against the impulse peak".to_string(),
+            "lenoir" => "Lenoir-link friction (seed §4.2: \"no influence\")".to_string(),
+            "ky" => "Sidebearer pad shear stiffness K_y (Table 3.4) in series".to_string(),
+            "ramp" => "Ramp-down method, baseline".to_string(),
+            t => format!("Table {t}"),
+        };
+        s += &format!("\n### {title}, {load}\n\n");
+        s += "| case | critical speed [m/s] | seed [m/s] | deviation | f [Hz] | wavelength [m] | limit cycle [mm] | EN 14363 ΣY rms: stable to / unstable from [m/s] | note |\n";
+        s += "|---|---|---|---|---|---|---|---|---|\n";
+        for r in results
+            .iter()
+            .filter(|r| r.case.table == table && r.case.load == load)
+        {
+            s += &format!(
+                "| {} | {} | {} | {} | {} | {} | {} | {} / {} | {} |\n",
+                describe(&r.case),
+                opt(r.critical_speed_m_s, 1.0, 2),
+                opt(r.case.seed_m_s, 1.0, 2),
+                r.deviation
+                    .map_or("—".to_string(), |d| format!("{:+.1} %", 100.0 * d)),
+                opt(r.frequency_hz, 1.0, 2),
+                opt(r.wavelength_m, 1.0, 1),
+                opt(r.limit_cycle_amplitude_m, 1e3, 2),
+                opt(r.en14363_stable_up_to_m_s, 1.0, 2),
+                opt(r.en14363_unstable_from_m_s, 1.0, 2),
+                r.note
+            );
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::elements::Element;
+
+    /// Catches a table losing or duplicating a column of the seed's.
+    #[test]
+    fn case_lists_match_the_seed_tables() {
+        let all = cases(Study::All, &["tare", "laden"]);
+        let n = |t: &str, l: &str| all.iter().filter(|c| c.table == t && c.load == l).count();
+        assert_eq!(n("4.3", "laden"), 12);
+        assert_eq!(n("4.4", "tare"), 12);
+        assert_eq!(n("ramp", "tare"), 1);
+        assert_eq!(n("ky", "laden"), 2);
+        assert_eq!(n("4.5", "laden"), 3);
+        assert_eq!(n("4.5", "tare"), 0);
+        assert_eq!(n("4.6", "tare"), 3);
+        assert_eq!(n("4.7", "laden"), 2);
+        // sharding partitions the list
+        let total: usize = (1..=3).map(|k| shard(all.clone(), k, 3).len()).sum();
+        assert_eq!(total, all.len());
+    }
+
+    /// Catches a variant that does not reach the elements it names.
+    #[test]
+    fn variants_change_the_named_elements() {
+        let base = crate::scenario::embedded("y25_tare_straight").unwrap();
+        let v = Variant {
+            sidebearer_mu: Some(0.1),
+            failed_sidebearer_mu: Some(0.7),
+            lenoir_mu: Some(0.2),
+            conicity: Some(0.35),
+            ..Variant::default()
+        };
+        let s = apply(&base, &v).unwrap();
+        let mus: Vec<f64> = s
+            .vehicle
+            .system
+            .elements
+            .iter()
+            .filter_map(|e| match &e.element {
+                Element::FrictionSurface(f) if e.name.contains("sidebearer") => Some(f.law.mu),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(mus.len(), 4);
+        assert_eq!(mus.iter().filter(|m| **m == 0.7).count(), 1);
+        assert_eq!(mus.iter().filter(|m| **m == 0.1).count(), 3);
+        assert!(s.vehicle.system.elements.iter().all(|e| match &e.element {
+            Element::AxleboxLenoir(a) => a.friction.mu == 0.2,
+            _ => true,
+        }));
+        assert_eq!(s.contact.conicity, Some(0.35));
+        // K_y: the four sidebearer surfaces become friction springs with their μ, χ
+        let k = apply(
+            &base,
+            &Variant {
+                sidebearer_shear_stiffness: Some(SIDEBEARER_KY),
+                sidebearer_mu: Some(0.3),
+                ..Variant::default()
+            },
+        )
+        .unwrap();
+        let springs: Vec<_> = k
+            .vehicle
+            .system
+            .elements
+            .iter()
+            .filter_map(|e| match &e.element {
+                Element::FrictionSpring(f) => Some(f),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(springs.len(), 4);
+        assert!(springs
+            .iter()
+            .all(|f| f.law.mu == 0.3 && f.law.chi == 3.5e6));
+        assert!(!k
+            .vehicle
+            .system
+            .elements
+            .iter()
+            .any(|e| matches!(e.element, Element::FrictionSurface(_))));
+    }
+}
