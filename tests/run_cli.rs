@@ -442,3 +442,80 @@ fn stability_brackets_the_critical_speed() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--range"));
 }
+
+/// One case of a study.json as `raildyn stability --study --out` writes it.
+fn study_case(index: usize, table: &str, speed: f64) -> serde_json::Value {
+    serde_json::json!({
+        "case": {"index": index, "table": table, "load": "tare",
+                 "variant": {"sidebearer_mu": null, "sidebearer_chi": null,
+                             "failed_sidebearer_mu": null, "conicity": null,
+                             "lateral_acceleration": null, "impulse_peak": null,
+                             "lenoir_mu": null, "sidebearer_shear_stiffness": null},
+                 "method": "transient", "seed_m_s": 65.0},
+        "critical_speed_m_s": speed, "frequency_hz": 6.5, "wavelength_m": 9.6,
+        "limit_cycle_amplitude_m": 0.005, "en14363_stable_up_to_m_s": 70.0,
+        "en14363_unstable_from_m_s": null, "deviation": (speed - 65.0) / 65.0,
+        "runs": [], "note": "stable at …"
+    })
+}
+
+/// Catches a merge that loses, duplicates or reorders shard cases, or mixes studies.
+#[test]
+fn merge_combines_shards_in_study_order() {
+    let d = std::env::temp_dir().join(format!("raildyn_merge_{}", std::process::id()));
+    let settings = serde_json::json!({"search": {"duration": 8.0}});
+    let write = |name: &str, cases: Vec<serde_json::Value>, settings: &serde_json::Value| {
+        let p = d.join(name);
+        std::fs::create_dir_all(&p).unwrap();
+        let j = serde_json::json!({"settings": settings, "cases": cases});
+        std::fs::write(p.join("study.json"), j.to_string()).unwrap();
+        p
+    };
+    let a = write(
+        "a",
+        vec![study_case(2, "4.4", 30.0), study_case(0, "4.4", 62.0)],
+        &settings,
+    );
+    let b = write(
+        "b",
+        vec![study_case(1, "4.4", 50.0), study_case(0, "4.4", 62.0)],
+        &settings,
+    );
+    let out = raildyn()
+        .args(["merge", a.to_str().unwrap(), b.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let speeds: Vec<f64> = j["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["critical_speed_m_s"].as_f64().unwrap())
+        .collect();
+    assert_eq!(speeds, vec![62.0, 50.0, 30.0]);
+    assert_eq!(j["tables"][0]["rows"].as_array().unwrap().len(), 3);
+    // a shard of another study, and a file that is not a study, are input errors
+    let c = write(
+        "c",
+        vec![study_case(3, "4.4", 20.0)],
+        &serde_json::json!({"x": 1}),
+    );
+    let bad = raildyn()
+        .args(["merge", a.to_str().unwrap(), c.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("settings"));
+    std::fs::write(c.join("study.json"), "{\"cases\": 3}").unwrap();
+    let bad = raildyn()
+        .args(["merge", c.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    std::fs::remove_dir_all(&d).ok();
+}

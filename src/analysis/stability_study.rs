@@ -4,7 +4,7 @@
 //! values (`docs/stability.md` §4).
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::eigen::{linear_critical_speed, FrictionTreatment};
 use super::stability::{scenario_critical_speed, DecayMeasure, SearchSettings, SpeedSearch};
@@ -35,7 +35,7 @@ pub enum Study {
 }
 
 /// How a case finds its critical speed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
     /// Transient runs after the impulse, bracket and bisect.
@@ -53,7 +53,7 @@ pub enum Method {
 pub const RAMP_DECELERATION: f64 = 0.5;
 
 /// What a case changes in its load case's scenario (`None`: as the scenario).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Variant {
     /// Friction coefficient of every sidebearer friction element [-].
     pub sidebearer_mu: Option<f64>,
@@ -78,12 +78,14 @@ pub struct Variant {
 pub const SIDEBEARER_KY: f64 = 380e3;
 
 /// One case of the study.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Case {
-    /// Table (or figure) name: "4.3", …, "fig4.3", "lenoir".
-    pub table: &'static str,
+    /// Position in the whole study's case list (kept through `--shard`, for `merge`).
+    pub index: usize,
+    /// Table (or figure) name: "4.3", …, "fig4.3", "lenoir", "ky", "ramp".
+    pub table: String,
     /// Load case: "tare" or "laden".
-    pub load: &'static str,
+    pub load: String,
     /// What the case changes.
     pub variant: Variant,
     /// Method.
@@ -107,12 +109,13 @@ const SEED_44: [[f64; 5]; 2] = [
 const CHI: [f64; 2] = [3.5e6, 7.5e5];
 
 /// The cases of a study for the given loads ("tare", "laden").
-pub fn cases(study: Study, loads: &[&'static str]) -> Vec<Case> {
+pub fn cases(study: Study, loads: &[&str]) -> Vec<Case> {
     let mut out = Vec::new();
     let want = |s: Study| study == Study::All || study == s;
-    let case = |table, load, variant, method, seed| Case {
-        table,
-        load,
+    let case = |table: &str, load: &str, variant, method, seed| Case {
+        index: 0,
+        table: table.to_string(),
+        load: load.to_string(),
         variant,
         method,
         seed_m_s: seed,
@@ -214,6 +217,9 @@ pub fn cases(study: Study, loads: &[&'static str]) -> Vec<Case> {
                 out.push(case("lenoir", load, v, Method::Transient, None));
             }
         }
+    }
+    for (k, c) in out.iter_mut().enumerate() {
+        c.index = k;
     }
     out
 }
@@ -325,8 +331,8 @@ pub fn apply(base: &Scenario, v: &Variant) -> Result<Scenario, String> {
     Ok(s)
 }
 
-/// The result of one case.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// The result of one case (`runs` is not read back by `merge`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CaseResult {
     /// The case.
     pub case: Case,
@@ -345,6 +351,7 @@ pub struct CaseResult {
     /// Deviation from the seed's value, (ours − seed)/seed [-].
     pub deviation: Option<f64>,
     /// Every transient run: speed and measure.
+    #[serde(skip_deserializing)]
     pub runs: Vec<(f64, DecayMeasure)>,
     /// What was found when there is no critical speed, or how it was found.
     pub note: String,
@@ -481,7 +488,7 @@ pub fn run_cases(
     cases
         .par_iter()
         .map(|c| {
-            let r = match base(c.load) {
+            let r = match base(&c.load) {
                 Ok(s) => run_case(&s, c, st),
                 Err(e) => from_search(c.clone(), Err(e)),
             };
@@ -489,6 +496,14 @@ pub fn run_cases(
             r
         })
         .collect()
+}
+
+/// Merge the results of shards: every case once (the first seen), in study order.
+pub fn merge(parts: Vec<Vec<CaseResult>>) -> Vec<CaseResult> {
+    let mut all: Vec<CaseResult> = parts.into_iter().flatten().collect();
+    all.sort_by_key(|r| r.case.index);
+    all.dedup_by(|a, b| a.case.index == b.case.index && a.case == b.case);
+    all
 }
 
 /// Cases `k`, `k + n`, `k + 2n`, … of a list (shard `k` of `n`, 1-based).
@@ -522,9 +537,9 @@ pub struct Row {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Table {
     /// "4.3", …
-    pub name: &'static str,
+    pub name: String,
     /// Load case.
-    pub load: &'static str,
+    pub load: String,
     /// Rows in case order.
     pub rows: Vec<Row>,
 }
@@ -588,8 +603,8 @@ pub fn tables(results: &[CaseResult]) -> Vec<Table> {
         {
             Some(t) => t.rows.push(row),
             None => out.push(Table {
-                name: r.case.table,
-                load: r.case.load,
+                name: r.case.table.clone(),
+                load: r.case.load.clone(),
                 rows: vec![row],
             }),
         }
@@ -601,7 +616,7 @@ pub fn tables(results: &[CaseResult]) -> Vec<Table> {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ImpulseRow {
     /// Load case.
-    pub load: &'static str,
+    pub load: String,
     /// Impulse peak [N].
     pub impulse_n: f64,
     /// Critical speed [m/s].
@@ -614,7 +629,7 @@ pub fn impulse_rows(results: &[CaseResult]) -> Vec<ImpulseRow> {
         .iter()
         .filter(|r| r.case.table == "fig4.3")
         .map(|r| ImpulseRow {
-            load: r.case.load,
+            load: r.case.load.clone(),
             impulse_n: r.case.variant.impulse_peak.unwrap_or(f64::NAN),
             critical_speed_m_s: r.critical_speed_m_s,
         })
@@ -626,8 +641,9 @@ pub fn markdown(results: &[CaseResult]) -> String {
     let mut s = String::new();
     let mut groups: Vec<(&str, &str)> = Vec::new();
     for r in results {
-        if !groups.contains(&(r.case.table, r.case.load)) {
-            groups.push((r.case.table, r.case.load));
+        let g = (r.case.table.as_str(), r.case.load.as_str());
+        if !groups.contains(&g) {
+            groups.push(g);
         }
     }
     let opt = |x: Option<f64>, scale: f64, prec: usize| {
@@ -685,9 +701,25 @@ mod tests {
         assert_eq!(n("4.5", "tare"), 0);
         assert_eq!(n("4.6", "tare"), 3);
         assert_eq!(n("4.7", "laden"), 2);
-        // sharding partitions the list
+        // sharding partitions the list, and merging the shards restores it
         let total: usize = (1..=3).map(|k| shard(all.clone(), k, 3).len()).sum();
         assert_eq!(total, all.len());
+        let results = |cs: Vec<Case>| -> Vec<CaseResult> {
+            cs.into_iter()
+                .map(|c| from_search(c, Err("not run".into())))
+                .collect()
+        };
+        let parts: Vec<Vec<CaseResult>> =
+            (1..=3).map(|k| results(shard(all.clone(), k, 3))).collect();
+        let mut parts_twice = parts.clone();
+        parts_twice.push(parts[0].clone());
+        let merged = merge(parts_twice);
+        assert_eq!(merged.len(), all.len());
+        assert!(merged.iter().zip(&all).all(|(r, c)| r.case == *c));
+        // and survive the JSON round trip
+        let text = serde_json::to_string(&merged).unwrap();
+        let back: Vec<CaseResult> = serde_json::from_str(&text).unwrap();
+        assert_eq!(back.len(), merged.len());
     }
 
     /// Catches a variant that does not reach the elements it names.

@@ -45,6 +45,8 @@ pub enum Command {
     Run(run::Args),
     /// Critical speed by transient runs after the lateral impulse (bracket and bisect).
     Stability(stability::Args),
+    /// Combine the shards of a stability study (`stability --study --shard K/N --out DIR`).
+    Merge(stability::MergeArgs),
     /// Curving through the study's curves at anc: Y/Q, ΣY against Prud'homme, wheelset yaw.
     Curving(curving::Args),
     /// Eigenvalues of the vehicle on straight track at a speed; the linear critical speed.
@@ -85,6 +87,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Eigen(a) => eigen::run_cmd(a),
         Command::Curving(a) => curving::run_cmd(a),
         Command::Stability(a) => stability::run_cmd(a),
+        Command::Merge(a) => stability::merge_cmd(a),
         Command::Conicity(a) => conicity::run(a),
         Command::Creep(a) => creep::run(a),
     }

@@ -213,63 +213,12 @@ fn run_study(a: &Args, which: StudyArg, search: SearchSettings) -> Result<ExitCo
     pb.set_length(cases.len() as u64);
     let results = study::run_cases(&cases, &base, &settings, &|_| pb.inc(1));
     pb.finish_and_clear();
-    let tables = study::tables(&results);
-    let j = serde_json::json!({
-        "settings": settings,
-        "tables": tables,
-        "impulse": study::impulse_rows(&results),
-        "cases": results,
-    });
-    if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir)?;
-        std::fs::write(
-            dir.join("study.json"),
-            serde_json::to_string_pretty(&j)? + "\n",
-        )?;
-        std::fs::write(dir.join("tables.md"), study::markdown(&results))?;
-        let rows = study::impulse_rows(&results);
-        if !rows.is_empty() {
-            let mut c = crate::report::plot::Chart::new(
-                "Fig. 4.3: critical speed against the impulse peak (transient runs)",
-                "impulse peak [kN]",
-                "critical speed [m/s]",
-            );
-            for load in loads {
-                let pts: Vec<(f64, f64)> = rows
-                    .iter()
-                    .filter(|r| r.load == *load)
-                    .filter_map(|r| r.critical_speed_m_s.map(|v| (r.impulse_n / 1e3, v)))
-                    .collect();
-                if !pts.is_empty() {
-                    c = c.with(crate::report::plot::Series::line(
-                        format!("raildyn, {load}"),
-                        pts,
-                    ));
-                }
-            }
-            // the seed's chosen impulses and its critical speeds at them (Tables 4.3/4.4)
-            c = c.with(crate::report::plot::Series::crosses(
-                "seed: laden 100 kN, tare 25 kN",
-                vec![(100.0, 61.0), (25.0, 65.0)],
-            ));
-            c.write_svg(&dir.join("fig4_3_impulse.svg"))?;
-        }
-    }
-    if a.json {
-        super::print_out(&(serde_json::to_string_pretty(&j)? + "\n"))?;
-    } else {
-        super::print_out(&study::markdown(&results))?;
-    }
-    let failed = results
-        .iter()
-        .filter(|r| r.critical_speed_m_s.is_none())
-        .count();
-    if failed > 0 {
-        eprintln!(
-            "raildyn: note: {failed} of {} cases found no critical speed (see their notes)",
-            results.len()
-        );
-    }
+    emit(
+        &results,
+        serde_json::to_value(settings)?,
+        a.json,
+        a.out.as_deref(),
+    )?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -363,5 +312,130 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
         }
         super::print_out(&t)?;
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Print (and with `out`, write) a study's results: tables, Fig. 4.3, every case.
+fn emit(
+    results: &[study::CaseResult],
+    settings: serde_json::Value,
+    json: bool,
+    out: Option<&std::path::Path>,
+) -> Result<()> {
+    let j = serde_json::json!({
+        "settings": settings,
+        "tables": study::tables(results),
+        "impulse": study::impulse_rows(results),
+        "cases": results,
+    });
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir)?;
+        std::fs::write(
+            dir.join("study.json"),
+            serde_json::to_string_pretty(&j)? + "\n",
+        )?;
+        std::fs::write(dir.join("tables.md"), study::markdown(results))?;
+        let rows = study::impulse_rows(results);
+        if !rows.is_empty() {
+            let mut c = crate::report::plot::Chart::new(
+                "Fig. 4.3: critical speed against the impulse peak (transient runs)",
+                "impulse peak [kN]",
+                "critical speed [m/s]",
+            );
+            for load in ["tare", "laden"] {
+                let pts: Vec<(f64, f64)> = rows
+                    .iter()
+                    .filter(|r| r.load == load)
+                    .filter_map(|r| r.critical_speed_m_s.map(|v| (r.impulse_n / 1e3, v)))
+                    .collect();
+                if !pts.is_empty() {
+                    c = c.with(crate::report::plot::Series::line(
+                        format!("raildyn, {load}"),
+                        pts,
+                    ));
+                }
+            }
+            // the seed's chosen impulses and its critical speeds at them (Tables 4.3/4.4)
+            c = c.with(crate::report::plot::Series::crosses(
+                "seed: laden 100 kN, tare 25 kN",
+                vec![(100.0, 61.0), (25.0, 65.0)],
+            ));
+            c.write_svg(&dir.join("fig4_3_impulse.svg"))?;
+        }
+    }
+    if json {
+        super::print_out(&(serde_json::to_string_pretty(&j)? + "\n"))?;
+    } else {
+        super::print_out(&study::markdown(results))?;
+    }
+    let failed = results
+        .iter()
+        .filter(|r| r.critical_speed_m_s.is_none())
+        .count();
+    if failed > 0 {
+        eprintln!(
+            "raildyn: note: {failed} of {} cases found no critical speed (see their notes)",
+            results.len()
+        );
+    }
+    Ok(())
+}
+
+/// Flags of `raildyn merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// Directories written by `raildyn stability --study … --shard K/N --out DIR`.
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<std::path::PathBuf>,
+    /// Write the merged results (study.json, tables.md, Fig. 4.3) into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Largest study.json `merge` reads [bytes].
+const MAX_STUDY_FILE: u64 = 256 << 20;
+
+/// Run `raildyn merge`: the shards of a study combined into its tables.
+pub fn merge_cmd(a: MergeArgs) -> Result<ExitCode> {
+    let mut parts = Vec::new();
+    let mut settings = serde_json::Value::Null;
+    for dir in &a.dirs {
+        let path = dir.join("study.json");
+        let name = path.display().to_string();
+        let len = std::fs::metadata(&path)
+            .map_err(|e| InputError::new(&name, "", format!("cannot read: {e}")))?
+            .len();
+        if len > MAX_STUDY_FILE {
+            return Err(
+                InputError::new(&name, "", format!("larger than {MAX_STUDY_FILE} bytes")).into(),
+            );
+        }
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| InputError::new(&name, "", format!("cannot read: {e}")))?;
+        let v: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| InputError::new(&name, "", format!("not JSON: {e}")))?;
+        let cases = v
+            .get("cases")
+            .cloned()
+            .ok_or_else(|| InputError::new(&name, "cases", "missing: not a study.json"))?;
+        let cases: Vec<study::CaseResult> = serde_json::from_value(cases)
+            .map_err(|e| InputError::new(&name, "cases", format!("not study results: {e}")))?;
+        if settings.is_null() {
+            settings = v.get("settings").cloned().unwrap_or_default();
+        } else if v.get("settings") != Some(&settings) {
+            return Err(InputError::new(
+                &name,
+                "settings",
+                "differ from the first shard's: shards of different studies",
+            )
+            .into());
+        }
+        parts.push(cases);
+    }
+    let merged = study::merge(parts);
+    emit(&merged, settings, a.json, a.out.as_deref())?;
     Ok(ExitCode::SUCCESS)
 }

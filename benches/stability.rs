@@ -1,0 +1,49 @@
+//! Running stability (issue 9 §5): one transient run of the tare wagon at 60 m/s after
+//! its impulse (8 s simulated: real-time factor = 8 s / time per run) and one whole
+//! critical-speed search of the laden baseline (bracket from 55 m/s in 10 m/s steps,
+//! bisection to 0.25 m/s; target ≤ 5 s). The whole study: `raildyn stability --study all`
+//! (docs/stability.md §4).
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use raildyn::analysis::running::run;
+use raildyn::analysis::stability::{
+    scenario_critical_speed, DecayCriterion, SearchSettings, HUNTING_AMPLITUDE,
+};
+use raildyn::scenario;
+use raildyn::track::frame::SpeedProfile;
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("stability");
+    g.sample_size(10);
+    let mut tare = scenario::embedded("y25_tare_straight").unwrap();
+    tare.speed = SpeedProfile::Constant { speed: 60.0 };
+    tare.duration = 8.0;
+    g.bench_function("tare_run_8s_at_60", |b| {
+        b.iter(|| black_box(run(&tare, &mut |_| {}).unwrap().steps))
+    });
+    let laden = scenario::embedded("y25_laden_straight").unwrap();
+    let st = SearchSettings {
+        wheelset: 1,
+        duration: 8.0,
+        range: (5.0, 100.0),
+        start: 55.0,
+        step: 10.0,
+        tolerance: 0.25,
+        criterion: DecayCriterion::hunting(HUNTING_AMPLITUDE),
+    };
+    g.bench_function("laden_critical_speed_search", |b| {
+        b.iter(|| {
+            black_box(
+                scenario_critical_speed(&laden, &st, &mut |_, _| {})
+                    .unwrap()
+                    .critical_speed,
+            )
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
