@@ -2,6 +2,7 @@
 //! anc = 0.6 m/s², EN 14363 quantities from the histories.
 
 use raildyn::analysis::curving::{curving_run, sliding_mean_max};
+use raildyn::scenario;
 use raildyn::track::geometry_file;
 
 fn base(load: &str) -> raildyn::scenario::Scenario {
@@ -69,4 +70,36 @@ fn sliding_mean_of_a_ramp() {
     let v: Vec<f64> = s.iter().map(|x| 3.0 * x).collect();
     let m = sliding_mean_max(&s, &v, 2.0);
     assert!((m - 3.0 * 9.0).abs() < 1e-9, "{m}");
+}
+
+/// Catches the study's curving tables losing a case or a trend the seed reports: every
+/// run completes, tare worse than laden at 60 m, Y/Q rising as the radius falls, ΣY below
+/// the Prud'homme limit (docs/curving.md §3).
+#[test]
+fn study_tables_keep_the_seed_trends() {
+    use raildyn::analysis::curving_study::{run_all, tables};
+    let base =
+        |load: &str| scenario::embedded(&format!("y25_{load}_straight")).map_err(|e| e.to_string());
+    let out = run_all(&base, 0.9, &|| {});
+    for (run, res) in &out {
+        assert!(res.is_ok(), "{run:?}: {:?}", res.as_ref().err());
+    }
+    let rows = tables(&out);
+    assert_eq!(rows.len(), 4 + 16 + 12 + 16);
+    let get = |label: &str| {
+        rows.iter()
+            .find(|r| r.label == label)
+            .and_then(|r| r.ours)
+            .unwrap_or_else(|| panic!("{label}"))
+    };
+    let tare60 = get("tare, R = 60 m, max Y/Q (Level I)");
+    let laden60 = get("laden, R = 60 m, max Y/Q (Level I)");
+    let tare200 = get("tare, R = 200 m, max Y/Q (Level I)");
+    assert!(tare60 > laden60, "{tare60} {laden60}");
+    assert!(tare60 > tare200, "{tare60} {tare200}");
+    for (_, res) in &out {
+        for w in &res.as_ref().unwrap().wheelsets {
+            assert!(w.max_sum_y_n < w.prudhomme_n, "{w:?}");
+        }
+    }
 }

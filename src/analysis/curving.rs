@@ -36,6 +36,11 @@ pub struct WheelCurving {
     pub max_y_n: f64,
     /// Largest flange force [N].
     pub max_flange_n: f64,
+    /// Y at the middle of the circular part (20 m mean), positive toward the track's
+    /// left (+y) [N].
+    pub y_mid_n: f64,
+    /// Q at the middle of the circular part (20 m mean) [N].
+    pub q_mid_n: f64,
 }
 
 /// Curving figures of one wheelset.
@@ -57,6 +62,8 @@ pub struct WheelsetCurving {
     pub yaw_peak_rad: f64,
     /// Lateral displacement relative to the track in the middle of the circle [m].
     pub y_mid_m: f64,
+    /// ΣY at the middle of the circular part (20 m mean), positive toward +y [N].
+    pub sum_y_mid_n: f64,
 }
 
 /// One curving run.
@@ -149,13 +156,12 @@ pub fn curving_run(
                 max_q_n: q.iter().copied().fold(0.0, f64::max),
                 max_y_n: y_out.iter().copied().fold(f64::NEG_INFINITY, f64::max),
                 max_flange_n: fl.iter().copied().fold(0.0, f64::max),
+                y_mid_n: tail_mean(&s_col, &y, STEADY_WINDOW),
+                q_mid_n: tail_mean(&s_col, &q, STEADY_WINDOW),
             });
         }
-        let sum_y: Vec<f64> = col(hs, &format!("sum_y{i}_n"))
-            .unwrap_or_default()
-            .iter()
-            .map(|v| v.abs())
-            .collect();
+        let sum_y_signed = col(hs, &format!("sum_y{i}_n")).unwrap_or_default();
+        let sum_y: Vec<f64> = sum_y_signed.iter().map(|v| v.abs()).collect();
         let yaw = col(hs, &format!("yaw{i}_rad")).unwrap_or_default();
         let yl = col(hs, &format!("y{i}_m")).unwrap_or_default();
         let p = p0[k] * scale;
@@ -168,6 +174,7 @@ pub fn curving_run(
             yaw_mid_rad: tail_mean(&s_col, &yaw, STEADY_WINDOW),
             yaw_peak_rad: yaw.iter().fold(0.0f64, |a, v| a.max(v.abs())),
             y_mid_m: tail_mean(&s_col, &yl, STEADY_WINDOW),
+            sum_y_mid_n: tail_mean(&s_col, &sum_y_signed, STEADY_WINDOW),
         });
     }
     Ok(CurvingResult {

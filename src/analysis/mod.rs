@@ -2,6 +2,7 @@
 
 pub mod axlebox;
 pub mod curving;
+pub mod curving_study;
 pub mod eigen;
 pub mod post;
 pub mod running;

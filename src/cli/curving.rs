@@ -47,9 +47,64 @@ pub struct Args {
     /// Half wheelbase a of the bogies for Ψ0 = a/R [m].
     #[arg(long, value_name = "M", default_value_t = 0.9)]
     pub half_wheelbase: f64,
+    /// Run the study's Tables 4.8–4.11 (Level I and Level III cases) beside the seed's values.
+    #[arg(long, conflicts_with_all = ["radius", "contact", "load"])]
+    pub tables: bool,
+    /// With --tables: write curving_tables.json and tables.md into this directory.
+    #[arg(long, value_name = "DIR", requires = "tables")]
+    pub out: Option<std::path::PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `--tables`: the study's curving tables.
+fn run_tables(a: &Args) -> Result<ExitCode> {
+    use crate::analysis::curving_study as cs;
+    let mut bases = Vec::new();
+    for load in ["tare", "laden"] {
+        let mut b = crate::scenario::embedded(&format!("y25_{load}_straight"))?;
+        if let Some(m) = &a.model {
+            b.vehicle = crate::model::load(m)?;
+        }
+        bases.push((load, b));
+    }
+    let base = |load: &str| -> std::result::Result<crate::scenario::Scenario, String> {
+        bases
+            .iter()
+            .find(|(l, _)| *l == load)
+            .map(|(_, b)| b.clone())
+            .ok_or_else(|| format!("no scenario for {load}"))
+    };
+    let bars = super::progress::Bars::new();
+    let pb = bars.bar("curving tables");
+    pb.set_length(cs::runs().len() as u64);
+    let out = cs::run_all(&base, a.half_wheelbase, &|| pb.inc(1));
+    pb.finish_and_clear();
+    let rows = cs::tables(&out);
+    let runs: Vec<serde_json::Value> = out
+        .iter()
+        .map(|(r, res)| match res {
+            Ok(c) => serde_json::json!({"run": r, "result": c}),
+            Err(e) => serde_json::json!({"run": r, "error": e}),
+        })
+        .collect();
+    let j = serde_json::json!({"tables": rows, "runs": runs});
+    let md = cs::markdown(&rows, &out);
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir)?;
+        std::fs::write(
+            dir.join("curving_tables.json"),
+            serde_json::to_string_pretty(&j)? + "\n",
+        )?;
+        std::fs::write(dir.join("tables.md"), &md)?;
+    }
+    if a.json {
+        super::print_out(&(serde_json::to_string_pretty(&j)? + "\n"))?;
+    } else {
+        super::print_out(&md)?;
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 const CLI: &str = "<command line>";
@@ -57,6 +112,9 @@ const RADII: [f64; 5] = [60.0, 100.0, 200.0, 400.0, 1000.0];
 
 /// Run `raildyn curving`.
 pub fn run_cmd(a: Args) -> Result<ExitCode> {
+    if a.tables {
+        return run_tables(&a);
+    }
     if !(a.anc.is_finite() && a.anc > 0.0 && a.anc <= 3.0) {
         return Err(InputError::new(
             CLI,
