@@ -519,3 +519,22 @@ fn merge_combines_shards_in_study_order() {
     assert_eq!(bad.status.code(), Some(2));
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// Catches a report that computes for a minute before refusing a bad --stability input.
+#[test]
+fn report_refuses_a_missing_stability_study_first() {
+    let d = std::env::temp_dir().join(format!("raildyn_report_{}", std::process::id()));
+    let out = raildyn()
+        .args([
+            "report",
+            "--out",
+            d.join("r").to_str().unwrap(),
+            "--stability",
+            d.join("nothing").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("study.json"));
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -25,6 +25,26 @@ pub struct Args {
     /// Output directory (replaced atomically).
     #[arg(long, default_value = "report", value_name = "DIR")]
     pub out: PathBuf,
+    /// Include the study's stability tables from a `raildyn stability --study … --out DIR`
+    /// result (its study.json).
+    #[arg(long, value_name = "DIR")]
+    pub stability: Option<PathBuf>,
+}
+
+/// The cases of a study result directory (its study.json).
+fn study_cases(dir: &std::path::Path) -> Result<Vec<crate::analysis::stability_study::CaseResult>> {
+    let path = dir.join("study.json");
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| crate::error::InputError::new(&name, "", format!("cannot read: {e}")))?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| crate::error::InputError::new(&name, "", format!("not JSON: {e}")))?;
+    let cases = v.get("cases").cloned().ok_or_else(|| {
+        crate::error::InputError::new(&name, "cases", "missing: not a study.json")
+    })?;
+    Ok(serde_json::from_value(cases).map_err(|e| {
+        crate::error::InputError::new(&name, "cases", format!("not study results: {e}"))
+    })?)
 }
 
 fn models_section() -> Section {
@@ -50,6 +70,10 @@ fn models_section() -> Section {
 /// Run `raildyn report`.
 pub fn run_cmd(args: Args) -> Result<ExitCode> {
     document::check_writable(&args.out)?;
+    let stability_study = match &args.stability {
+        Some(d) => Some(study_cases(d)?),
+        None => None,
+    };
     let mut sections = Vec::new();
     let mut ok = true;
     let models = load_models(&[])?;
@@ -100,12 +124,17 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
         sections.push(crate::report::geometry::geometry_section(&pair, &table)?);
     }
     sections.push(crate::report::creep::creep_section()?);
+    sections.push(
+        crate::report::running::stability_section(stability_study.as_deref())
+            .context("running-stability section")?,
+    );
+    sections.push(crate::report::running::curving_section().context("curving section")?);
     sections.push(models_section());
     document::write(
         &args.out,
         "raildyn report: Y25 freight wagon with friction dampers, and wheel-rail contact",
         &format!(
-            "Study reproduced: \u{201c}Simulation of a freight bogie with friction dampers\u{201d} (the seed study; the copy raildyn works from names no authors, institution, venue or year, and its reference list is empty, so it is cited by title). Results computed by raildyn {} on the embedded Y25 data, beside the seed study's tables: the Lenoir-link axle box (Tables 3.1/3.2), the wagon on the twist rig (Tables 4.1/4.2, Fig. 4.2), and the wheel-rail contact (S1002/UIC60 conicity, EN 15302 Annex E validation).",
+            "Study reproduced: \u{201c}Simulation of a freight bogie with friction dampers\u{201d} (the seed study; the copy raildyn works from names no authors, institution, venue or year, and its reference list is empty, so it is cited by title). Results computed by raildyn {} on the embedded Y25 data, beside the seed study's tables: the Lenoir-link axle box (Tables 3.1/3.2), the wagon on the twist rig (Tables 4.1/4.2, Fig. 4.2), the wheel-rail contact (S1002/UIC60 conicity, EN 15302 Annex E validation), the running stability (baseline critical speeds, root locus; Tables 4.3–4.7 with --stability) and curving (Tables 4.8–4.11).",
             env!("CARGO_PKG_VERSION")
         ),
         &sections,

@@ -6,4 +6,5 @@ pub mod creep;
 pub mod document;
 pub mod geometry;
 pub mod plot;
+pub mod running;
 pub mod slant;
