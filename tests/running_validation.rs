@@ -352,3 +352,112 @@ fn sliding_rms_of_known_signals() {
     // 22.5 t axle: 0.85·(10 + 220.65/3) kN
     assert!((prudhomme_limit(220_650.0, 0.85) - 0.85 * (10e3 + 73_550.0)).abs() < 1e-6);
 }
+
+/// Catches a wrong yaw arm, chord geometry or creep-force balance of bogies in curves
+/// (issue 10 §4): a rigid two-axle bogie on linear contact in a steady left curve
+/// (R = 500 m, 5 m/s: V²/R = 0.05 m/s², balanced by the creep forces) runs at the
+/// linear-theory offset (r0/λ)·κ·(e + a²f22/(e f11)) outward, its wheelsets yawed ∓a/R
+/// against the local radials, with lateral creep forces ±2·f22·a/R (the steering force
+/// each wheelset needs), within 3 %; the mirrored curve gives the mirror image. The
+/// kinematic oscillation left by the transition is undamped, so the steady values are
+/// means over the last 150 m of the circle.
+#[test]
+fn rigid_bogie_steady_curving_matches_linear_theory() {
+    use raildyn::track::closed_forms::RigidBogie;
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/running/curve_r500.toml");
+    let track = geometry_file::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let bogie = RigidBogie {
+        a: 0.9,
+        r0: 0.46,
+        e: 0.75,
+        conicity: 0.2,
+        f11: 6.0e6,
+        f22: 6.0e6,
+    };
+    let expect = bogie.steady_curving(1.0 / 500.0, 0.0, 0.0);
+    let mut results = Vec::new();
+    for t in [track.clone(), track.mirrored()] {
+        let speed = 5.0;
+        let (sys, y0) = on_track("rigid_bogie.toml", t, speed);
+        let t_end = 420.0 / speed;
+        let settings = OdeSettings {
+            rtol: 1e-7,
+            ..OdeSettings::default()
+        };
+        let run = integrate(&sys, &y0, 0.0, t_end, 0.02, &settings, &mut |_| {});
+        assert!(
+            matches!(run.outcome, raildyn::solver::Outcome::Completed),
+            "{:?}",
+            run.outcome
+        );
+        let mut ws = raildyn::system::Workspace::new(&sys);
+        let mut dy = vec![0.0; sys.n_states()];
+        let ids = [
+            sys.element_id("contact_1").unwrap(),
+            sys.element_id("contact_2").unwrap(),
+        ];
+        let mut sums = [[0.0f64; 3]; 2];
+        let mut n = 0usize;
+        for (t, state) in run.trajectory.t.iter().zip(&run.trajectory.y) {
+            if *t * speed < t_end * speed - 150.0 {
+                continue;
+            }
+            sys.rhs_into(*t, state, &mut ws, &mut dy);
+            for (k, e) in ids.iter().enumerate() {
+                sums[k][0] += sys.signal_by_name(&ws, *e, "y").unwrap();
+                sums[k][1] += sys.signal_by_name(&ws, *e, "yaw").unwrap();
+                sums[k][2] += sys.signal_by_name(&ws, *e, "sum_y").unwrap();
+            }
+            n += 1;
+        }
+        let m = sums.map(|s| s.map(|v| v / n as f64));
+        eprintln!(
+            "rigid bogie: y {:.4e} {:.4e} (theory {:.4e} at the wheelsets), yaw {:.4e} {:.4e} (theory {:.4e} {:.4e}), ΣY {:.1} {:.1} N (theory {:.1} {:.1})",
+            m[0][0], m[1][0], expect.offset, m[0][1], m[1][1], expect.yaw_leading,
+            expect.yaw_trailing, m[0][2], m[1][2], expect.lateral_force_leading,
+            expect.lateral_force_trailing
+        );
+        results.push(m);
+    }
+    let left = results[0];
+    // the wheelsets' offsets relative to their local track frames: the theory's y_b
+    // (the bogie's straight chord adds −a²κ/2 at its centre, not at the wheelsets)
+    for k in 0..2 {
+        assert!(
+            (left[k][0] / expect.offset - 1.0).abs() < 0.03,
+            "offset {k}: {} vs {}",
+            left[k][0],
+            expect.offset
+        );
+    }
+    for (k, (yaw, force)) in [
+        (expect.yaw_leading, expect.lateral_force_leading),
+        (expect.yaw_trailing, expect.lateral_force_trailing),
+    ]
+    .iter()
+    .enumerate()
+    {
+        assert!(
+            (left[k][1] / yaw - 1.0).abs() < 0.03,
+            "yaw {k}: {} vs {yaw}",
+            left[k][1]
+        );
+        assert!(
+            (left[k][2].abs() / force.abs() - 1.0).abs() < 0.03,
+            "lateral force {k}: {} vs {force}",
+            left[k][2]
+        );
+    }
+    let right = results[1];
+    for k in 0..2 {
+        for q in 0..3 {
+            assert!(
+                (right[k][q] + left[k][q]).abs() < 1e-2 * left[k][q].abs() + 1e-9,
+                "mirror {k} {q}: {} vs {}",
+                left[k][q],
+                right[k][q]
+            );
+        }
+    }
+}
