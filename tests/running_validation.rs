@@ -423,11 +423,11 @@ fn rigid_bogie_steady_curving_matches_linear_theory() {
     let left = results[0];
     // the wheelsets' offsets relative to their local track frames: the theory's y_b
     // (the bogie's straight chord adds −a²κ/2 at its centre, not at the wheelsets)
-    for k in 0..2 {
+    for (k, w) in left.iter().enumerate() {
         assert!(
-            (left[k][0] / expect.offset - 1.0).abs() < 0.03,
+            (w[0] / expect.offset - 1.0).abs() < 0.03,
             "offset {k}: {} vs {}",
-            left[k][0],
+            w[0],
             expect.offset
         );
     }
