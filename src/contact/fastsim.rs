@@ -64,9 +64,10 @@ fn strip(
         px += kx * step;
         py += ky * step + 0.5 * kspin * (x * x - x_prev * x_prev);
         let g = bound(x);
-        let p = px.hypot(py);
-        if p > g {
-            let s = if p > 0.0 { g / p } else { 0.0 };
+        // compare squares: no root (and no overflow-safe hypot) while the element adheres
+        let p2 = px * px + py * py;
+        if p2 > g * g {
+            let s = g / p2.sqrt();
             px *= s;
             py *= s;
         }
@@ -99,6 +100,7 @@ pub fn fastsim(
     let l3 = std::f64::consts::PI * a * (a / b).sqrt() / (4.0 * g * k.c23);
     let mu = mu.max(0.0);
     let dy = 2.0 * b / grid.ny as f64;
+    let inv_a2 = 1.0 / (a * a);
     let mut total = CreepForces::default();
     for j in 0..grid.ny {
         let y = -b + (j as f64 + 0.5) * dy;
@@ -109,13 +111,13 @@ pub fn fastsim(
             TractionBound::Parabolic => {
                 let g0 = 2.0 * mu * n / (std::f64::consts::PI * a * b);
                 strip(ha, y, grid.nx, rate, |x| {
-                    g0 * (ry - (x / a) * (x / a)).max(0.0)
+                    g0 * (ry - x * x * inv_a2).max(0.0)
                 })
             }
             TractionBound::Elliptic => {
                 let g0 = 1.5 * mu * n / (std::f64::consts::PI * a * b);
                 strip(ha, y, grid.nx, rate, |x| {
-                    g0 * (ry - (x / a) * (x / a)).max(0.0).sqrt()
+                    g0 * (ry - x * x * inv_a2).max(0.0).sqrt()
                 })
             }
         };
