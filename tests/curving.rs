@@ -39,9 +39,13 @@ fn r400_tare_and_laden() {
                 a.yaw_mid_rad * 1e3, r.psi0_rad * 1e3, a.y_mid_m * 1e3
             );
             assert!(a.max_sum_y_n < a.prudhomme_n);
+            // the friction limit cycle (below) adds a round-off-seeded oscillation to
+            // the peak: 2 %
             assert!(
-                (a.max_sum_y_n / b.max_sum_y_n - 1.0).abs() < 1e-3,
-                "mirror ΣY"
+                (a.max_sum_y_n / b.max_sum_y_n - 1.0).abs() < 0.02,
+                "mirror ΣY {} vs {}",
+                a.max_sum_y_n,
+                b.max_sum_y_n
             );
             // the Y25's friction limit cycle (docs/stability.md §4) keeps the wheelsets
             // oscillating in the curve, seeded by round-off differently in the mirror run:
