@@ -16,6 +16,17 @@ fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
+/// Run raildyn with `args`, assert it succeeded, and parse its standard output as JSON.
+fn json_ok(args: &[&str]) -> serde_json::Value {
+    let out = raildyn().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
@@ -326,42 +337,29 @@ fn field_and_irregularities_move_the_wagon() {
 /// are input errors (exit 2).
 #[test]
 fn eigen_reports_modes_and_a_critical_speed() {
-    let out = raildyn()
-        .args([
-            "eigen",
-            "--friction",
-            "removed",
-            "--critical",
-            "2",
-            "20",
-            "--json",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let j = json_ok(&[
+        "eigen",
+        "--friction",
+        "removed",
+        "--critical",
+        "2",
+        "20",
+        "--json",
+    ]);
     let vc = j["critical_speed"]["speed_m_s"]
         .as_f64()
         .expect("a critical speed");
     assert!(vc > 2.0 && vc < 20.0, "{vc}");
     assert!(j["modes"].as_array().unwrap().len() > 10);
     for (v, unstable) in [(vc - 1.0, false), (vc + 1.0, true)] {
-        let out = raildyn()
-            .args([
-                "eigen",
-                "--friction",
-                "removed",
-                "--speed",
-                &v.to_string(),
-                "--json",
-            ])
-            .output()
-            .unwrap();
-        let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let j = json_ok(&[
+            "eigen",
+            "--friction",
+            "removed",
+            "--speed",
+            &v.to_string(),
+            "--json",
+        ]);
         let re = j["hunting"]["real"].as_f64().unwrap();
         assert_eq!(re > 0.0, unstable, "Re {re} at {v} m/s (V_c {vc})");
     }
@@ -377,16 +375,7 @@ fn eigen_reports_modes_and_a_critical_speed() {
 /// with the asked anc; an unknown radius is an input error naming `--radius`.
 #[test]
 fn curving_runs_one_curve_and_rejects_unknown_radii() {
-    let out = raildyn()
-        .args(["curving", "--load", "tare", "--radius", "1000", "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let j = json_ok(&["curving", "--load", "tare", "--radius", "1000", "--json"]);
     let runs = j["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 1);
     assert!((runs[0]["anc_m_s2"].as_f64().unwrap() - 0.6).abs() < 1e-9);
@@ -404,24 +393,15 @@ fn curving_runs_one_curve_and_rejects_unknown_radii() {
 /// input errors.
 #[test]
 fn stability_brackets_the_critical_speed() {
-    let out = raildyn()
-        .args([
-            "stability",
-            "--duration",
-            "6",
-            "--start",
-            "55",
-            "10",
-            "--json",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let j = json_ok(&[
+        "stability",
+        "--duration",
+        "6",
+        "--start",
+        "55",
+        "10",
+        "--json",
+    ]);
     let lo = j["search"]["bracket"][0].as_f64().unwrap();
     let hi = j["search"]["bracket"][1].as_f64().unwrap();
     assert!(hi > lo && hi - lo <= 0.25 + 1e-9, "{lo} {hi}");
@@ -481,16 +461,7 @@ fn merge_combines_shards_in_study_order() {
         vec![study_case(1, "4.4", 50.0), study_case(0, "4.4", 62.0)],
         &settings,
     );
-    let out = raildyn()
-        .args(["merge", a.to_str().unwrap(), b.to_str().unwrap(), "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let j = json_ok(&["merge", a.to_str().unwrap(), b.to_str().unwrap(), "--json"]);
     let speeds: Vec<f64> = j["cases"]
         .as_array()
         .unwrap()

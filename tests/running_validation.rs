@@ -121,6 +121,57 @@ fn sprung_wheelset_critical_speed_is_bracketed() {
     );
 }
 
+/// Run model `name` over the 420 m of `track` at `speed` (rtol 1e-7) and return the
+/// means over the last 150 m of each element's `signals` (`means[element][signal]`) and the
+/// integrator's step count: the steady values of a curving run whose undamped kinematic
+/// oscillation does not die out.
+fn curve_means(
+    name: &str,
+    track: raildyn::track::geometry::TrackGeometry,
+    speed: f64,
+    elements: &[&str],
+    signals: &[&str],
+) -> (Vec<Vec<f64>>, usize) {
+    let (sys, y0) = on_track(name, track, speed);
+    let t_end = 420.0 / speed;
+    let settings = OdeSettings {
+        rtol: 1e-7,
+        ..OdeSettings::default()
+    };
+    let run = integrate(&sys, &y0, 0.0, t_end, 0.02, &settings, &mut |_| {});
+    assert!(
+        matches!(run.outcome, raildyn::solver::Outcome::Completed),
+        "{:?}",
+        run.outcome
+    );
+    let mut ws = raildyn::system::Workspace::new(&sys);
+    let mut dy = vec![0.0; sys.n_states()];
+    let ids: Vec<_> = elements
+        .iter()
+        .map(|e| sys.element_id(e).unwrap())
+        .collect();
+    let mut sums = vec![vec![0.0f64; signals.len()]; elements.len()];
+    let mut n = 0usize;
+    for (t, state) in run.trajectory.t.iter().zip(&run.trajectory.y) {
+        if *t * speed < t_end * speed - 150.0 {
+            continue;
+        }
+        sys.rhs_into(*t, state, &mut ws, &mut dy);
+        for (k, e) in ids.iter().enumerate() {
+            for (q, sig) in signals.iter().enumerate() {
+                sums[k][q] += sys.signal_by_name(&ws, *e, sig).unwrap();
+            }
+        }
+        n += 1;
+    }
+    for row in &mut sums {
+        for v in row.iter_mut() {
+            *v /= n as f64;
+        }
+    }
+    (sums, run.info.steps)
+}
+
 /// Catches a wrong sign or size of the curvature terms in the creepages or the frame:
 /// a free wheelset in a steady left curve runs at the pure-rolling offset r0·e/(λR),
 /// outward, within 2 %; the mirrored curve gives the mirror image. A free wheelset's
@@ -135,36 +186,10 @@ fn free_wheelset_curving_offset_and_mirror() {
     let expect = pure_rolling_offset(0.46, 0.75, 0.2, 1.0 / 500.0);
     let mut results = Vec::new();
     for t in [track.clone(), track.mirrored()] {
-        let speed = 5.0;
-        let (sys, y0) = on_track("free_wheelset.toml", t, speed);
-        let t_end = 420.0 / speed;
-        let settings = OdeSettings {
-            rtol: 1e-7,
-            ..OdeSettings::default()
-        };
-        let run = integrate(&sys, &y0, 0.0, t_end, 0.02, &settings, &mut |_| {});
-        assert!(
-            matches!(run.outcome, raildyn::solver::Outcome::Completed),
-            "{:?}",
-            run.outcome
-        );
-        let mut ws = raildyn::system::Workspace::new(&sys);
-        let mut dy = vec![0.0; sys.n_states()];
-        let e = sys.element_id("contact").unwrap();
-        let (mut y_sum, mut yaw_sum, mut n) = (0.0, 0.0, 0usize);
-        for (t, state) in run.trajectory.t.iter().zip(&run.trajectory.y) {
-            if *t * speed < t_end * speed - 150.0 {
-                continue;
-            }
-            sys.rhs_into(*t, state, &mut ws, &mut dy);
-            y_sum += sys.signal_by_name(&ws, e, "y").unwrap();
-            yaw_sum += sys.signal_by_name(&ws, e, "yaw").unwrap();
-            n += 1;
-        }
-        let (y, yaw) = (y_sum / n as f64, yaw_sum / n as f64);
+        let (m, steps) = curve_means("free_wheelset.toml", t, 5.0, &["contact"], &["y", "yaw"]);
+        let (y, yaw) = (m[0][0], m[0][1]);
         eprintln!(
-            "mean offset {y:.6e} (pure rolling {expect:.6e}), mean yaw {yaw:.3e}, steps {}",
-            run.info.steps
+            "mean offset {y:.6e} (pure rolling {expect:.6e}), mean yaw {yaw:.3e}, steps {steps}"
         );
         results.push((y, yaw));
     }
@@ -378,40 +403,13 @@ fn rigid_bogie_steady_curving_matches_linear_theory() {
     let expect = bogie.steady_curving(1.0 / 500.0, 0.0, 0.0);
     let mut results = Vec::new();
     for t in [track.clone(), track.mirrored()] {
-        let speed = 5.0;
-        let (sys, y0) = on_track("rigid_bogie.toml", t, speed);
-        let t_end = 420.0 / speed;
-        let settings = OdeSettings {
-            rtol: 1e-7,
-            ..OdeSettings::default()
-        };
-        let run = integrate(&sys, &y0, 0.0, t_end, 0.02, &settings, &mut |_| {});
-        assert!(
-            matches!(run.outcome, raildyn::solver::Outcome::Completed),
-            "{:?}",
-            run.outcome
+        let (m, _) = curve_means(
+            "rigid_bogie.toml",
+            t,
+            5.0,
+            &["contact_1", "contact_2"],
+            &["y", "yaw", "sum_y"],
         );
-        let mut ws = raildyn::system::Workspace::new(&sys);
-        let mut dy = vec![0.0; sys.n_states()];
-        let ids = [
-            sys.element_id("contact_1").unwrap(),
-            sys.element_id("contact_2").unwrap(),
-        ];
-        let mut sums = [[0.0f64; 3]; 2];
-        let mut n = 0usize;
-        for (t, state) in run.trajectory.t.iter().zip(&run.trajectory.y) {
-            if *t * speed < t_end * speed - 150.0 {
-                continue;
-            }
-            sys.rhs_into(*t, state, &mut ws, &mut dy);
-            for (k, e) in ids.iter().enumerate() {
-                sums[k][0] += sys.signal_by_name(&ws, *e, "y").unwrap();
-                sums[k][1] += sys.signal_by_name(&ws, *e, "yaw").unwrap();
-                sums[k][2] += sys.signal_by_name(&ws, *e, "sum_y").unwrap();
-            }
-            n += 1;
-        }
-        let m = sums.map(|s| s.map(|v| v / n as f64));
         eprintln!(
             "rigid bogie: y {:.4e} {:.4e} (theory {:.4e} at the wheelsets), yaw {:.4e} {:.4e} (theory {:.4e} {:.4e}), ΣY {:.1} {:.1} N (theory {:.1} {:.1})",
             m[0][0], m[1][0], expect.offset, m[0][1], m[1][1], expect.yaw_leading,
@@ -420,7 +418,7 @@ fn rigid_bogie_steady_curving_matches_linear_theory() {
         );
         results.push(m);
     }
-    let left = results[0];
+    let left = &results[0];
     // the wheelsets' offsets relative to their local track frames: the theory's y_b
     // (the bogie's straight chord adds −a²κ/2 at its centre, not at the wheelsets)
     for (k, w) in left.iter().enumerate() {
@@ -449,7 +447,7 @@ fn rigid_bogie_steady_curving_matches_linear_theory() {
             left[k][2]
         );
     }
-    let right = results[1];
+    let right = &results[1];
     for k in 0..2 {
         for q in 0..3 {
             assert!(

@@ -10,27 +10,27 @@ use super::eigen::{linear_critical_speed, FrictionTreatment};
 use super::stability::{scenario_critical_speed, DecayMeasure, SearchSettings, SpeedSearch};
 use crate::scenario::Scenario;
 
-/// Which part of the study to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+/// Which part of the study to run (also the values of `raildyn stability --study`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum Study {
-    /// Every table and the impulse figure.
+    /// Every table and Fig. 4.3.
     All,
-    /// Tables 4.3/4.4 (sidebearer μ, χ, and the Linear column).
+    /// Tables 4.3/4.4: sidebearer μ and χ, and the Linear column.
     Friction,
-    /// Table 4.5 (equivalent conicity).
+    /// Table 4.5: equivalent conicity.
     Conicity,
-    /// Table 4.6 (failure of one sidebearer).
+    /// Table 4.6: failure of one sidebearer.
     Failure,
-    /// Table 4.7 (a steady lateral acceleration).
+    /// Table 4.7: a steady lateral acceleration of 1 m/s².
     Anc,
-    /// Fig. 4.3 (critical speed against the impulse peak).
+    /// Fig. 4.3: critical speed against the impulse peak.
     Impulse,
-    /// The Lenoir-link friction (the seed's claim that it does not matter).
+    /// The Lenoir-link friction coefficient (the seed: "no influence").
     Lenoir,
     /// The sidebearer pad's shear stiffness K_y = 380 kN/m in series with its friction.
     Ky,
-    /// The ramp-down method on the baseline.
+    /// The ramp-down method on the baseline (from the top of the search range to its bottom).
     Ramp,
 }
 

@@ -31,22 +31,6 @@ pub struct Args {
     pub stability: Option<PathBuf>,
 }
 
-/// The cases of a study result directory (its study.json).
-fn study_cases(dir: &std::path::Path) -> Result<Vec<crate::analysis::stability_study::CaseResult>> {
-    let path = dir.join("study.json");
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| crate::error::InputError::new(&name, "", format!("cannot read: {e}")))?;
-    let v: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| crate::error::InputError::new(&name, "", format!("not JSON: {e}")))?;
-    let cases = v.get("cases").cloned().ok_or_else(|| {
-        crate::error::InputError::new(&name, "cases", "missing: not a study.json")
-    })?;
-    Ok(serde_json::from_value(cases).map_err(|e| {
-        crate::error::InputError::new(&name, "cases", format!("not study results: {e}"))
-    })?)
-}
-
 fn models_section() -> Section {
     let mut s = Section {
         id: "models".into(),
@@ -71,7 +55,7 @@ fn models_section() -> Section {
 pub fn run_cmd(args: Args) -> Result<ExitCode> {
     document::check_writable(&args.out)?;
     let stability_study = match &args.stability {
-        Some(d) => Some(study_cases(d)?),
+        Some(d) => Some(super::stability::read_study(d)?.1),
         None => None,
     };
     let mut sections = Vec::new();

@@ -50,7 +50,7 @@ pub struct Args {
     pub hunting_amplitude: f64,
     /// Run the study's tables instead of one search (seed Tables 4.3–4.7, Fig. 4.3).
     #[arg(long, value_enum)]
-    pub study: Option<StudyArg>,
+    pub study: Option<Study>,
     /// Load cases of the study.
     #[arg(long = "loads", value_enum, default_value = "both")]
     pub loads: LoadsArg,
@@ -74,29 +74,6 @@ pub enum CriterionArg {
     Decay,
 }
 
-/// Which tables `--study` runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum StudyArg {
-    /// Every table and Fig. 4.3.
-    All,
-    /// Tables 4.3/4.4: sidebearer μ and χ, and the Linear column.
-    Friction,
-    /// Table 4.5: equivalent conicity.
-    Conicity,
-    /// Table 4.6: failure of one sidebearer.
-    Failure,
-    /// Table 4.7: a steady lateral acceleration of 1 m/s².
-    Anc,
-    /// Fig. 4.3: critical speed against the impulse peak.
-    Impulse,
-    /// The Lenoir-link friction coefficient.
-    Lenoir,
-    /// The sidebearer pad's shear stiffness K_y in series with its friction.
-    Ky,
-    /// The ramp-down method on the baseline (from V_MAX of --range down to V_MIN).
-    Ramp,
-}
-
 /// Load cases of a study.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum LoadsArg {
@@ -109,6 +86,22 @@ pub enum LoadsArg {
 }
 
 const CLI: &str = "<command line>";
+
+impl Args {
+    /// The `raildyn run` flags that give this command's scenario for `load`.
+    fn run_args(&self, load: Load) -> RunArgs {
+        RunArgs {
+            scenario: self.scenario.clone(),
+            load,
+            model: self.model.clone(),
+            speed: None,
+            contact: self.contact,
+            duration: Some(self.duration),
+            json: false,
+            out: None,
+        }
+    }
+}
 
 fn criterion(a: &Args) -> Result<DecayCriterion> {
     Ok(match a.criterion {
@@ -148,18 +141,7 @@ fn parse_shard(text: &str) -> Result<(usize, usize)> {
 }
 
 /// `--study`: the study's cases in parallel, tables beside the seed's values.
-fn run_study(a: &Args, which: StudyArg, search: SearchSettings) -> Result<ExitCode> {
-    let which = match which {
-        StudyArg::All => Study::All,
-        StudyArg::Friction => Study::Friction,
-        StudyArg::Conicity => Study::Conicity,
-        StudyArg::Failure => Study::Failure,
-        StudyArg::Anc => Study::Anc,
-        StudyArg::Impulse => Study::Impulse,
-        StudyArg::Lenoir => Study::Lenoir,
-        StudyArg::Ky => Study::Ky,
-        StudyArg::Ramp => Study::Ramp,
-    };
+fn run_study(a: &Args, which: Study, search: SearchSettings) -> Result<ExitCode> {
     if a.scenario.is_some() {
         return Err(InputError::new(
             CLI,
@@ -168,12 +150,13 @@ fn run_study(a: &Args, which: StudyArg, search: SearchSettings) -> Result<ExitCo
         )
         .into());
     }
-    let loads: &[&'static str] = match a.loads {
-        LoadsArg::Tare => &["tare"],
-        LoadsArg::Laden => &["laden"],
-        LoadsArg::Both => &["tare", "laden"],
+    let loads: &[Load] = match a.loads {
+        LoadsArg::Tare => &[Load::Tare],
+        LoadsArg::Laden => &[Load::Laden],
+        LoadsArg::Both => &[Load::Tare, Load::Laden],
     };
-    let mut cases = study::cases(which, loads);
+    let names: Vec<&str> = loads.iter().map(|l| l.name()).collect();
+    let mut cases = study::cases(which, &names);
     if let Some(sh) = &a.shard {
         let (k, n) = parse_shard(sh)?;
         cases = study::shard(cases, k, n);
@@ -181,21 +164,7 @@ fn run_study(a: &Args, which: StudyArg, search: SearchSettings) -> Result<ExitCo
     // each load case's scenario, built once and checked before the parallel runs
     let mut bases = Vec::new();
     for &load in loads {
-        let ra = RunArgs {
-            scenario: None,
-            load: if load == "tare" {
-                Load::Tare
-            } else {
-                Load::Laden
-            },
-            model: a.model.clone(),
-            speed: None,
-            contact: a.contact,
-            duration: Some(a.duration),
-            json: false,
-            out: None,
-        };
-        bases.push((load, scenario_for(&ra)?));
+        bases.push((load.name(), scenario_for(&a.run_args(load))?));
     }
     let base = |load: &str| -> std::result::Result<crate::scenario::Scenario, String> {
         bases
@@ -258,17 +227,7 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
         )
         .into());
     }
-    let ra = RunArgs {
-        scenario: a.scenario.clone(),
-        load: a.load,
-        model: a.model.clone(),
-        speed: None,
-        contact: a.contact,
-        duration: Some(a.duration),
-        json: false,
-        out: None,
-    };
-    let s = scenario_for(&ra)?;
+    let s = scenario_for(&a.run_args(a.load))?;
     let st = SearchSettings {
         wheelset: s.impulse.as_ref().map(|i| i.wheelset).unwrap_or(1),
         duration: a.duration,
@@ -398,36 +357,47 @@ pub struct MergeArgs {
 /// Largest study.json `merge` reads [bytes].
 const MAX_STUDY_FILE: u64 = 256 << 20;
 
+/// Read a study result directory's study.json: its settings and cases (`runs` is not
+/// read back). Used by `raildyn merge` and `raildyn report --stability`.
+pub fn read_study(
+    dir: &std::path::Path,
+) -> std::result::Result<(serde_json::Value, Vec<study::CaseResult>), InputError> {
+    let path = dir.join("study.json");
+    let name = path.display().to_string();
+    let len = std::fs::metadata(&path)
+        .map_err(|e| InputError::new(&name, "", format!("cannot read: {e}")))?
+        .len();
+    if len > MAX_STUDY_FILE {
+        return Err(InputError::new(
+            &name,
+            "",
+            format!("larger than {MAX_STUDY_FILE} bytes"),
+        ));
+    }
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| InputError::new(&name, "", format!("cannot read: {e}")))?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| InputError::new(&name, "", format!("not JSON: {e}")))?;
+    let cases = v
+        .get("cases")
+        .cloned()
+        .ok_or_else(|| InputError::new(&name, "cases", "missing: not a study.json"))?;
+    let cases = serde_json::from_value(cases)
+        .map_err(|e| InputError::new(&name, "cases", format!("not study results: {e}")))?;
+    Ok((v.get("settings").cloned().unwrap_or_default(), cases))
+}
+
 /// Run `raildyn merge`: the shards of a study combined into its tables.
 pub fn merge_cmd(a: MergeArgs) -> Result<ExitCode> {
     let mut parts = Vec::new();
     let mut settings = serde_json::Value::Null;
     for dir in &a.dirs {
-        let path = dir.join("study.json");
-        let name = path.display().to_string();
-        let len = std::fs::metadata(&path)
-            .map_err(|e| InputError::new(&name, "", format!("cannot read: {e}")))?
-            .len();
-        if len > MAX_STUDY_FILE {
-            return Err(
-                InputError::new(&name, "", format!("larger than {MAX_STUDY_FILE} bytes")).into(),
-            );
-        }
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| InputError::new(&name, "", format!("cannot read: {e}")))?;
-        let v: serde_json::Value = serde_json::from_str(&text)
-            .map_err(|e| InputError::new(&name, "", format!("not JSON: {e}")))?;
-        let cases = v
-            .get("cases")
-            .cloned()
-            .ok_or_else(|| InputError::new(&name, "cases", "missing: not a study.json"))?;
-        let cases: Vec<study::CaseResult> = serde_json::from_value(cases)
-            .map_err(|e| InputError::new(&name, "cases", format!("not study results: {e}")))?;
+        let (shard_settings, cases) = read_study(dir)?;
         if settings.is_null() {
-            settings = v.get("settings").cloned().unwrap_or_default();
-        } else if v.get("settings") != Some(&settings) {
+            settings = shard_settings;
+        } else if shard_settings != settings {
             return Err(InputError::new(
-                &name,
+                dir.join("study.json").display().to_string(),
                 "settings",
                 "differ from the first shard's: shards of different studies",
             )
