@@ -67,6 +67,8 @@ fn per_step_functions_do_not_allocate() {
         TangentialModel::ShenHedrickElkins,
         TangentialModel::Polach(PolachParams::default()),
     ];
+    // the Hertz shape table is built once per process, on first use
+    hertz(7.0e4, 10.0, 100.0, &material).unwrap();
     let before = allocations();
     let mut sink = 0.0;
     for k in 0..200 {

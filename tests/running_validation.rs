@@ -329,7 +329,12 @@ fn critical_speed_search_finds_the_2dof_value() {
         let t = &run.trajectory.t;
         let s: Vec<f64> = t.iter().map(|t| v * t).collect();
         let y: Vec<f64> = run.trajectory.y.iter().map(|q| q[1]).collect();
-        Ok(decay_measure(t, &s, &y, 0.0, &DecayCriterion::default()))
+        // growth past 5 mm from the 1 mm disturbance is instability: without a flange the
+        // linear-contact wheelset's divergent motion reaches centimetres, where the decay of
+        // successive peaks says nothing (it depended on round-off)
+        let mut d = decay_measure(t, &s, &y, 0.0, &DecayCriterion::default());
+        d.stable &= d.peak_amplitude_m < 5e-3;
+        Ok(d)
     };
     let found = search_critical_speed(run_at, 30.0, 10.0, (5.0, 100.0), 0.25).unwrap();
     let runs = found.runs.len();

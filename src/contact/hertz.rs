@@ -57,7 +57,7 @@ pub enum HertzError {
 
 /// Axis ratio k = minor/major for curvature ratio `ratio` = larger/smaller sum (≥ 1), with
 /// K(e), E(e).
-fn shape(ratio: f64) -> (f64, f64, f64) {
+fn shape_exact(ratio: f64) -> (f64, f64, f64) {
     if ratio - 1.0 <= 1e-12 {
         let h = std::f64::consts::FRAC_PI_2;
         return (1.0, h, h);
@@ -82,9 +82,71 @@ fn shape(ratio: f64) -> (f64, f64, f64) {
     (k, kk, ee)
 }
 
+/// The shape coefficients (k, K(e), m, n) of the exact solution [`shape_exact`].
+fn coefficients_exact(ratio: f64) -> [f64; 4] {
+    let (k, kk, ee) = shape_exact(ratio);
+    [
+        k,
+        kk,
+        (2.0 * ee / (std::f64::consts::PI * k * k)).cbrt(),
+        (2.0 * ee * k / std::f64::consts::PI).cbrt(),
+    ]
+}
+
+/// Node spacing of the shape table in t = ln(curvature ratio).
+const SHAPE_STEP: f64 = 1.0 / 128.0;
+/// Range of the shape table in t: curvature ratios up to e¹⁶ ≈ 8.9e6 (k down to about
+/// 2e-5); beyond it the exact root is solved.
+const SHAPE_T_MAX: f64 = 16.0;
+
+/// (k, K, m, n) at t = i·[`SHAPE_STEP`], built once (about 2 ms) on first use.
+fn shape_table() -> &'static [[f64; 4]] {
+    static TABLE: std::sync::OnceLock<Vec<[f64; 4]>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let n = (SHAPE_T_MAX / SHAPE_STEP).round() as usize;
+        (0..=n)
+            .map(|i| coefficients_exact((i as f64 * SHAPE_STEP).exp()))
+            .collect()
+    })
+}
+
+/// Shape coefficients (k, K(e), m, n) for curvature ratio `ratio` ≥ 1: four-point Lagrange
+/// interpolation in t = ln(ratio) on [`shape_table`] (relative error below 1e-9, tested
+/// against [`coefficients_exact`]), the exact root solve outside the table. The curvature
+/// sums vary continuously along a profile contact, so the shape is needed at every
+/// evaluation: the table replaces a Brent root search of elliptic integrals (~1 µs) by
+/// about 20 ns.
+fn coefficients(ratio: f64) -> [f64; 4] {
+    let t = ratio.ln();
+    let table = shape_table();
+    let last = table.len() - 1;
+    if !(t >= 0.0 && t < last as f64 * SHAPE_STEP) {
+        return coefficients_exact(ratio.max(1.0));
+    }
+    let u = t / SHAPE_STEP;
+    // stencil i0..i0+3 around the interval [i, i+1], shifted inside the table at its ends
+    let i = (u as usize).min(last - 1);
+    let i0 = i.saturating_sub(1).min(last - 3);
+    let x = u - i0 as f64; // position in stencil units, nodes at 0, 1, 2, 3
+    let w = [
+        -(x - 1.0) * (x - 2.0) * (x - 3.0) / 6.0,
+        x * (x - 2.0) * (x - 3.0) / 2.0,
+        -x * (x - 1.0) * (x - 3.0) / 2.0,
+        x * (x - 1.0) * (x - 2.0) / 6.0,
+    ];
+    let mut c = [0.0; 4];
+    for (wj, node) in w.iter().zip(&table[i0..i0 + 4]) {
+        for (cq, v) in c.iter_mut().zip(node) {
+            *cq += wj * v;
+        }
+    }
+    c
+}
+
 /// The load-independent part of the Hertz solution for curvature sums (A, B): axis ratio,
-/// elliptic integrals and m, n. Costs about a microsecond; [`HertzShape::contact`] is then
+/// elliptic integrals and m, n. Costs about 20 ns (tabulated); [`HertzShape::contact`] is then
 /// a few cube roots, so a shape can be cached per contact (e.g. per table entry).
+/// The coefficients come from a table in ln(curvature ratio) ([`coefficients`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct HertzShape {
     /// A + B [1/m].
@@ -108,13 +170,13 @@ impl HertzShape {
             return Err(HertzError::Curvature { a_sum, b_sum });
         }
         let ratio = a_sum.max(b_sum) / a_sum.min(b_sum);
-        let (k, kk, ee) = shape(ratio);
+        let [k, k_e, m, n] = coefficients(ratio);
         Ok(Self {
             sum: a_sum + b_sum,
             k,
-            k_e: kk,
-            m: (2.0 * ee / (std::f64::consts::PI * k * k)).cbrt(),
-            n: (2.0 * ee * k / std::f64::consts::PI).cbrt(),
+            k_e,
+            m,
+            n,
             major_along_x: a_sum <= b_sum,
         })
     }
@@ -176,4 +238,32 @@ pub fn normal_load_from_approach(
     }
     let unit = hertz(1.0, a_sum, b_sum, material)?;
     Ok((approach / unit.approach).powf(1.5))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tabulated shape equals the exact root solve to 1e-9 (relative) from the circle to
+    /// beyond the table's end, at nodes and between them.
+    #[test]
+    fn tabulated_shape_matches_exact_solution() {
+        let mut ratios = vec![1.0, 1.0 + 1e-12, 1.0 + 1e-7, 1.0 + 1e-3];
+        ratios.extend((0..=700).map(|i| 10f64.powf(i as f64 * 0.01 + 0.0013)));
+        ratios.push((SHAPE_T_MAX - 1e-9).exp());
+        ratios.push(SHAPE_T_MAX.exp() * 1.5);
+        let mut worst = 0.0_f64;
+        for r in ratios {
+            let (got, want) = (coefficients(r), coefficients_exact(r));
+            for (g, w) in got.iter().zip(&want) {
+                let rel = ((g - w) / w).abs();
+                worst = worst.max(rel);
+                assert!(rel < 1e-9, "ratio {r}: {got:?} vs {want:?}");
+            }
+        }
+        assert!(
+            worst > 0.0,
+            "the table is used (not the exact solve everywhere)"
+        );
+    }
 }

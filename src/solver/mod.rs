@@ -4,6 +4,7 @@
 mod equations;
 pub mod equilibrium;
 pub mod jacobian;
+pub mod linear;
 pub mod ode;
 
 pub use equilibrium::{solve_static, StaticInfo, StaticSettings};

@@ -57,8 +57,11 @@ pub enum JacobianScheme {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum LinearSolver {
-    /// Dense LU (nalgebra): fastest for the ~90-state wagon (docs/multibody.md).
+    /// Per-body elimination of the position rows, then faer's dense LU of the rest
+    /// ([`super::linear::BlockedLu`]): fastest for the ~90-state wagon (docs/multibody.md).
     #[default]
+    Blocked,
+    /// Dense LU of the whole matrix (nalgebra).
     Dense,
     /// Sparse LU (faer) on the structural pattern: for large systems.
     Sparse,
@@ -98,7 +101,7 @@ impl Default for OdeSettings {
             max_steps: 5_000_000,
             max_wall_time: 600.0,
             jacobian: JacobianScheme::Structural,
-            linear_solver: LinearSolver::Dense,
+            linear_solver: LinearSolver::Blocked,
         }
     }
 }
@@ -348,6 +351,20 @@ pub fn integrate_monitored(
     match (settings.jacobian, settings.linear_solver) {
         (JacobianScheme::DenseFd, _) => {
             integrate_dense_fd(system, y0, t0, t_end, dt_out, settings, progress)
+        }
+        (JacobianScheme::Structural, LinearSolver::Blocked) => {
+            let _bodies = super::linear::for_bodies(system.n_bodies());
+            structural!(
+                NalgebraMat<f64>,
+                super::linear::BlockedLu,
+                system,
+                y0,
+                t0,
+                t_end,
+                dt_out,
+                settings,
+                progress
+            )
         }
         (JacobianScheme::Structural, LinearSolver::Dense) => {
             structural!(
