@@ -106,11 +106,18 @@ impl Factors {
     fn has_block_structure(&self) -> bool {
         let a = self.a.inner();
         let (n, np) = (a.nrows(), 6 * self.bodies);
-        (0..self.bodies).all(|k| {
-            let (p, u) = (6 * k, np + 6 * k);
-            (0..n)
-                .filter(|&j| !(p..p + 6).contains(&j) && !(u..u + 6).contains(&j))
-                .all(|j| (p..p + 6).all(|i| a[(i, j)] == 0.0))
+        let data = a.as_slice(); // column-major: column j's position rows are contiguous
+        (0..n).all(|j| {
+            let col = &data[j * n..j * n + np];
+            // the body whose position rows may be non-zero in column j
+            let own = match j {
+                j if j < np => Some(j / 6),
+                j if j < 2 * np => Some((j - np) / 6),
+                _ => None,
+            };
+            col.iter()
+                .enumerate()
+                .all(|(i, &v)| v == 0.0 || Some(i / 6) == own)
         })
     }
 
