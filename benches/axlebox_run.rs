@@ -1,6 +1,7 @@
 //! A 2 s vertical free-response run of each axle-box model (tare), integrator included,
 //! with the old dense finite-difference Jacobian (`/dense_fd`) and the structural sparse
-//! one with a dense (`/structural`) or sparse (`/structural_sparse_lu`) LU, in one run.
+//! one with a dense (`/structural`), sparse (`/structural_sparse_lu`) or blocked
+//! (`/structural_blocked_lu`, the default) LU, in one run.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use raildyn::analysis::axlebox::{case_spec, AxleboxSettings};
@@ -26,6 +27,11 @@ fn bench_runs(c: &mut Criterion) {
                 "structural_sparse_lu",
                 JacobianScheme::Structural,
                 LinearSolver::Sparse,
+            ),
+            (
+                "structural_blocked_lu",
+                JacobianScheme::Structural,
+                LinearSolver::Blocked,
             ),
         ] {
             let ode = OdeSettings {

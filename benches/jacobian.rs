@@ -156,6 +156,11 @@ fn bench_steps(c: &mut Criterion) {
             JacobianScheme::Structural,
             LinearSolver::Sparse,
         ),
+        (
+            "structural_blocked_lu",
+            JacobianScheme::Structural,
+            LinearSolver::Blocked,
+        ),
     ];
     for (name, sys) in systems() {
         let y0 = sys.initial_state();

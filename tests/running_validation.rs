@@ -132,6 +132,27 @@ fn curve_means(
     elements: &[&str],
     signals: &[&str],
 ) -> (Vec<Vec<f64>>, usize) {
+    let c = curve_run(name, track, speed, elements, signals);
+    (c.means, c.steps)
+}
+
+/// A curving run of [`curve_means`] with its system and final state.
+struct CurveRun {
+    means: Vec<Vec<f64>>,
+    steps: usize,
+    system: System,
+    last: Vec<f64>,
+    t_end: f64,
+}
+
+/// [`curve_means`], keeping the system and the final state.
+fn curve_run(
+    name: &str,
+    track: raildyn::track::geometry::TrackGeometry,
+    speed: f64,
+    elements: &[&str],
+    signals: &[&str],
+) -> CurveRun {
     let (sys, y0) = on_track(name, track, speed);
     let t_end = 420.0 / speed;
     let settings = OdeSettings {
@@ -169,7 +190,13 @@ fn curve_means(
             *v /= n as f64;
         }
     }
-    (sums, run.info.steps)
+    CurveRun {
+        means: sums,
+        steps: run.info.steps,
+        last: run.trajectory.y.last().cloned().unwrap_or(y0),
+        system: sys,
+        t_end,
+    }
 }
 
 /// Catches a wrong sign or size of the curvature terms in the creepages or the frame:
@@ -463,4 +490,49 @@ fn rigid_bogie_steady_curving_matches_linear_theory() {
             );
         }
     }
+}
+
+/// Catches a steady-state solver that drops the curve's inertial terms or the wheelsets'
+/// rolling (issue 10 §4): the quasi-static state of the rigid bogie in the R = 500 m curve
+/// (every body unaccelerated in the track frame, spin perturbations as unknowns) has the
+/// steady offsets, yaw angles and lateral forces of the dynamic run within 2 %.
+#[test]
+fn quasi_static_curving_equals_dynamic_steady_state() {
+    use raildyn::analysis::track_statics::steady_state_on_track;
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/running/curve_r500.toml");
+    let track = geometry_file::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let elements = ["contact_1", "contact_2"];
+    let signals = ["y", "yaw", "sum_y"];
+    let c = curve_run("rigid_bogie.toml", track, 5.0, &elements, &signals);
+    let (steady, info) =
+        steady_state_on_track(&c.system, &c.last, c.t_end, &StaticSettings::default())
+            .unwrap_or_else(|e| panic!("{e}"));
+    let sys = &c.system;
+    let mut ws = raildyn::system::Workspace::new(sys);
+    let mut dy = vec![0.0; sys.n_states()];
+    sys.rhs_into(c.t_end, &steady, &mut ws, &mut dy);
+    for (k, e) in elements.iter().enumerate() {
+        let id = sys.element_id(e).unwrap();
+        for (q, sig) in signals.iter().enumerate() {
+            let qs = sys.signal_by_name(&ws, id, sig).unwrap();
+            let dynamic = c.means[k][q];
+            eprintln!(
+                "{e} {sig}: quasi-static {qs:.5e}, dynamic mean {dynamic:.5e} ({} iterations)",
+                info.iterations
+            );
+            assert!(
+                (qs / dynamic - 1.0).abs() < 0.02,
+                "{e} {sig}: quasi-static {qs} vs dynamic {dynamic}"
+            );
+        }
+    }
+    // the spin perturbation is a real unknown: the wheelsets roll on their offset radii
+    let spins: Vec<f64> = (0..sys.n_bodies())
+        .map(|k| steady[6 * sys.n_bodies() + 6 * k + 4])
+        .collect();
+    assert!(
+        spins.iter().any(|w| w.abs() > 1e-6),
+        "spin perturbations {spins:?}"
+    );
 }

@@ -1,4 +1,5 @@
-//! Quasi-static equilibrium of a vehicle on track at its start position.
+//! Quasi-static equilibrium of a vehicle on track: at rest at its start position, and the
+//! steady state at speed in a curve ([`steady_state_on_track`]).
 //!
 //! The static solver sets every velocity to zero, but a wheelset at speed has a spin: its
 //! creep forces at rest relative to the track frame are not zero unless the nominal spin
@@ -13,6 +14,8 @@
 use std::sync::Arc;
 
 use crate::elements::wheel_rail::seat_on_rails;
+use crate::elements::Element;
+use crate::solver::equilibrium::solve_steady;
 use crate::solver::{solve_static, SolveError, StaticInfo, StaticSettings};
 use crate::system::System;
 use crate::track::frame::SpeedProfile;
@@ -44,4 +47,27 @@ pub fn at_rest(system: &System) -> System {
         }
         None => system.clone(),
     }
+}
+
+/// Quasi-static (steady) state of `system` at time `t` on its track at the run's speed: every
+/// body unaccelerated relative to the track frame, which is where the steady part of a
+/// curving run ends up when the curvature is constant around the vehicle. The wheelsets
+/// roll: each one's spin perturbation (pitch rate) replaces its pitch angle as an unknown
+/// and balances the longitudinal creep forces; all other velocities are zero, so a
+/// regularised friction element carries no force (the frictionless steady state). Started
+/// from `guess` (e.g. the state at the end of a dynamic run).
+pub fn steady_state_on_track(
+    system: &System,
+    guess: &[f64],
+    t: f64,
+    settings: &StaticSettings,
+) -> Result<(Vec<f64>, StaticInfo), SolveError> {
+    let rates: Vec<(usize, usize)> = system
+        .elements
+        .iter()
+        .filter(|e| matches!(e.element, Element::WheelRail(_)))
+        .filter_map(|e| system.markers[e.i.0].body)
+        .map(|b| (system.q_index(b) + 4, system.u_index(b) + 4))
+        .collect();
+    solve_steady(system, guess, t, settings, &rates)
 }

@@ -1,6 +1,7 @@
 //! Static equilibrium: the configuration where every body is at rest and unaccelerated.
 //!
-//! Unknowns are the body coordinates q (velocities are zero). The residual is the
+//! Unknowns are the body coordinates q (velocities are zero; [`solve_steady`] swaps chosen
+//! cyclic coordinates for their rates, a wheelset's spin on track). The residual is the
 //! generalised force r(q) = [m·v̇; J·ω̇] at u = 0, i.e. the net force [N] and moment
 //! [N·m] on each body including gravity. With the regularised friction law the friction
 //! forces vanish at zero velocity, so this is the frictionless equilibrium.
@@ -104,24 +105,27 @@ fn ptc_step(
         .map_err(|e| format!("singular iteration matrix ({e})"))
 }
 
-/// Central-difference Jacobian ∂r/∂q of the residual at `y` into `jac`: the coordinate
-/// columns of the shared Jacobian of the right-hand side, its u̇ rows scaled by mass and
-/// inertia as in [`residual`].
-fn jacobian(system: &System, t: f64, jf: &mut Jacobian<'_>, y: &[f64], jac: &mut DMatrix<f64>) {
+/// Central-difference Jacobian ∂r/∂x of the residual at `y` into `jac`, x the unknowns
+/// (state indices `unknowns`): those columns of the shared Jacobian of the right-hand side,
+/// its u̇ rows scaled by mass and inertia as in [`residual`].
+fn jacobian(
+    system: &System,
+    t: f64,
+    jf: &mut Jacobian<'_>,
+    unknowns: &[usize],
+    y: &[f64],
+    jac: &mut DMatrix<f64>,
+) {
     jf.evaluate(t, y, None, Differences::Central);
     let nb = system.n_bodies();
     let nq = 6 * nb;
     for (k, b) in system.bodies.iter().enumerate() {
         let ui = nq + 6 * k;
-        for col in 0..nq {
+        for (col, &x) in unknowns.iter().enumerate() {
             for a in 0..3 {
-                jac[(6 * k + a, col)] = b.mass * jf.get(ui + a, col);
+                jac[(6 * k + a, col)] = b.mass * jf.get(ui + a, x);
             }
-            let w = nalgebra::Vector3::new(
-                jf.get(ui + 3, col),
-                jf.get(ui + 4, col),
-                jf.get(ui + 5, col),
-            );
+            let w = nalgebra::Vector3::new(jf.get(ui + 3, x), jf.get(ui + 4, x), jf.get(ui + 5, x));
             let jw = b.inertia * w;
             for a in 0..3 {
                 jac[(6 * k + 3 + a, col)] = jw[a];
@@ -135,6 +139,7 @@ struct JacobianAt<'j, 'a> {
     system: &'a System,
     t: f64,
     jf: &'j mut Jacobian<'a>,
+    unknowns: &'j [usize],
 }
 
 /// Up to `steps` pure Newton steps from `y` (each with a fresh Jacobian); the end state.
@@ -153,10 +158,10 @@ fn newton_watchdog(
     let diag = vec![0.0; nq];
     eval(&yw, &mut rw, ws, evals);
     for _ in 0..steps {
-        jacobian(ja.system, ja.t, ja.jf, &yw, &mut jac);
+        jacobian(ja.system, ja.t, ja.jf, ja.unknowns, &yw, &mut jac);
         let step = ptc_step(&jac, &diag, f64::INFINITY, &rw).ok()?;
-        for j in 0..nq {
-            yw[j] += step[j];
+        for (j, &x) in ja.unknowns.iter().enumerate() {
+            yw[x] += step[j];
         }
         eval(&yw, &mut rw, ws, evals);
         if !rw.iter().all(|v| v.is_finite()) {
@@ -198,14 +203,56 @@ pub fn solve_static(
     t: f64,
     settings: &StaticSettings,
 ) -> Result<(Vec<f64>, StaticInfo), SolveError> {
+    let coordinates: Vec<usize> = (0..6 * system.n_bodies()).collect();
+    solve_equilibrium(system, guess, t, settings, &coordinates)
+}
+
+/// Solve for a steady state at time `t` in which some bodies keep a constant rate about a
+/// cyclic coordinate (a wheelset's spin perturbation on track, its pitch angle irrelevant):
+/// each pair (coordinate, velocity) of `rates` swaps that coordinate's unknown for that
+/// velocity, started from `guess`; the other velocities are zero. The residual is the same
+/// (every body unaccelerated). Returns the full state.
+pub fn solve_steady(
+    system: &System,
+    guess: &[f64],
+    t: f64,
+    settings: &StaticSettings,
+    rates: &[(usize, usize)],
+) -> Result<(Vec<f64>, StaticInfo), SolveError> {
+    let nq = 6 * system.n_bodies();
+    let n = system.n_states();
+    let mut unknowns: Vec<usize> = (0..nq).collect();
+    for &(q, u) in rates {
+        if q >= nq || !(nq..2 * nq).contains(&u) {
+            return Err(SolveError {
+                t,
+                element: None,
+                reason: format!("steady state: ({q}, {u}) is not a (coordinate, velocity) pair of the {n}-state system"),
+            });
+        }
+        unknowns[q] = u;
+    }
+    solve_equilibrium(system, guess, t, settings, &unknowns)
+}
+
+/// The equilibrium solver on the unknowns `unknowns` (state indices, one per residual row:
+/// 6 per body); velocities that are not unknowns are zero.
+fn solve_equilibrium(
+    system: &System,
+    guess: &[f64],
+    t: f64,
+    settings: &StaticSettings,
+    unknowns: &[usize],
+) -> Result<(Vec<f64>, StaticInfo), SolveError> {
     let clock = Instant::now();
     let nq = 6 * system.n_bodies();
     let n = system.n_states();
-    let coordinates: Vec<usize> = (0..nq).collect();
-    let mut jf = Jacobian::for_columns(system, &coordinates);
+    let mut jf = Jacobian::for_columns(system, unknowns);
     let mut y = guess.to_vec();
-    for v in y.iter_mut().skip(nq) {
-        *v = 0.0;
+    for (i, v) in y.iter_mut().enumerate().skip(nq) {
+        if !unknowns.contains(&i) {
+            *v = 0.0;
+        }
     }
     let mut ws = Workspace::new(system);
     let mut dy = vec![0.0; n];
@@ -263,7 +310,7 @@ pub fn solve_static(
         }
         // central-difference Jacobian ∂r/∂q: at a contact or link exactly at its kink a
         // one-sided difference sees only one side and misleads the step
-        jacobian(system, t, &mut jf, &y, &mut jac);
+        jacobian(system, t, &mut jf, unknowns, &y, &mut jac);
         if !jac.iter().all(|v| v.is_finite()) {
             return Err(fail(
                 format!("the Jacobian became non-finite at iteration {iter} (a stiffness, mass or position out of any physical range?)"),
@@ -298,8 +345,8 @@ pub fn solve_static(
                 Ok(s) => s,
                 Err(e) => return Err(fail(e, &ws)),
             };
-            for j in 0..nq {
-                y_pert[j] = y[j] + step[j];
+            for (j, &x) in unknowns.iter().enumerate() {
+                y_pert[x] = y[x] + step[j];
             }
             eval(&y_pert, &mut r_trial, &mut ws, &mut evals);
             let norm1 = wnorm(&r_trial);
@@ -319,13 +366,14 @@ pub fn solve_static(
                     system,
                     t,
                     jf: &mut jf,
+                    unknowns,
                 };
                 if let Some((yw, rw)) =
                     newton_watchdog(&mut eval, &mut ja, &y, &mut ws, &mut evals, nq, 4)
                 {
                     let nw = wnorm(&rw);
                     if nw.is_finite() && nw < norm0 {
-                        y_pert[..nq].copy_from_slice(&yw[..nq]);
+                        y_pert.copy_from_slice(&yw);
                         r_trial.copy_from_slice(&rw);
                         delta = delta_max;
                         accepted = true;
@@ -345,7 +393,7 @@ pub fn solve_static(
                 &ws,
             ));
         }
-        y[..nq].copy_from_slice(&y_pert[..nq]);
+        y.copy_from_slice(&y_pert);
         r.copy_from_slice(&r_trial);
     }
     Err(fail(
