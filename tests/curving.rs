@@ -107,3 +107,37 @@ fn study_tables_keep_the_seed_trends() {
         }
     }
 }
+
+/// Catches a cant that enters the speed or the inertial terms with the wrong sign or
+/// scale: in a curve with 60 mm cant the speed for anc = 0.6 m/s² satisfies
+/// V²cos φ/R − g sin φ = anc (faster than without cant), and in both curves the wheelsets'
+/// steady lateral forces on the track sum to M·anc, the lateral force balance of the whole
+/// wagon in the track plane, within 3 %.
+#[test]
+fn canted_curve_balances_the_uncompensated_acceleration() {
+    let mut speeds = Vec::new();
+    for cant_mm in [0.0, 60.0] {
+        let track = geometry_file::embedded_with_cant("curve_r400", cant_mm).unwrap();
+        let r = curving_run(&base("laden"), track, "curve_r400", 0.6, 0.9).unwrap();
+        let phi = (cant_mm * 1e-3 / 1.5f64).asin();
+        let g = 9.80665;
+        let anc = r.speed_m_s.powi(2) * phi.cos() / 400.0 - g * phi.sin();
+        assert!((anc - 0.6).abs() < 1e-3, "anc {anc} at {cant_mm} mm");
+        assert!((r.cant_m - cant_mm * 1e-3).abs() < 1e-9);
+        let mass = r.run.weight_n / g;
+        let sum: f64 = r.wheelsets.iter().map(|w| w.sum_y_mid_n).sum();
+        eprintln!(
+            "cant {cant_mm} mm: V {:.3} m/s, Σ ΣY {:.0} N against M·anc {:.0} N",
+            r.speed_m_s,
+            sum,
+            mass * 0.6
+        );
+        assert!(
+            (sum.abs() / (mass * 0.6) - 1.0).abs() < 0.03,
+            "{sum} vs {}",
+            mass * 0.6
+        );
+        speeds.push(r.speed_m_s);
+    }
+    assert!(speeds[1] > speeds[0] * 1.2, "{speeds:?}");
+}

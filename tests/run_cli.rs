@@ -388,6 +388,57 @@ fn curving_runs_one_curve_and_rejects_unknown_radii() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--radius"));
 }
 
+/// Catches curving runs on irregular track that ignore the irregularities, are not
+/// reproducible or lose their histories: the laden wagon at R = 400 m on ERRI B176
+/// low-level irregularities (seed 3) gives the same figures twice, a larger peak ΣY than
+/// on perfect track, CSV histories and SVG charts per run; a cant outside [0, 200] mm is
+/// an input error.
+#[test]
+fn curving_on_irregular_track_writes_histories() {
+    let dir = temp_dir("curving_irregular");
+    let out = dir.to_string_lossy().into_owned();
+    let irregular = [
+        "curving",
+        "--load",
+        "laden",
+        "--radius",
+        "400",
+        "--irregularities",
+        "erri-b176-low",
+        "--seed",
+        "3",
+        "--json",
+    ];
+    let mut with_out = irregular.to_vec();
+    with_out.extend(["--out", out.as_str()]);
+    let a = json_ok(&with_out);
+    let b = json_ok(&irregular);
+    let perfect = json_ok(&["curving", "--load", "laden", "--radius", "400", "--json"]);
+    let peak = |j: &serde_json::Value| {
+        j["runs"][0]["wheelsets"][0]["max_sum_y_n"]
+            .as_f64()
+            .unwrap()
+    };
+    assert_eq!(peak(&a), peak(&b), "same seed, same run");
+    assert!(
+        peak(&a) > peak(&perfect),
+        "{} vs {}",
+        peak(&a),
+        peak(&perfect)
+    );
+    let run_dir = dir.join("laden_r400");
+    let (header, rows) = csv(&run_dir.join("wheelsets.csv"));
+    assert!(header.iter().any(|h| h.starts_with("sum_y1")), "{header:?}");
+    assert!(rows.len() > 100);
+    assert!(run_dir.join("track-shifting_force.svg").exists());
+    let bad = raildyn()
+        .args(["curving", "--radius", "400", "--cant", "250"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("--cant"));
+}
+
 /// Catches a stability command that does not search: the runs it reports bracket the
 /// critical speed within 0.25 m/s (stable below, unstable above), and bad ranges are
 /// input errors.

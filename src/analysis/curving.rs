@@ -1,6 +1,7 @@
-//! Curving runs (issue 10, first part): the vehicle through a non-canted curve at the
-//! speed of a given uncompensated lateral acceleration, with the EN 14363 quantities
-//! evaluated from the run's histories (`docs/curving.md`).
+//! Curving runs (issue 10): the vehicle through a curve (with or without cant, with the
+//! base scenario's irregularities if it has any) at the speed of a given uncompensated
+//! lateral acceleration, with the EN 14363 quantities evaluated from the run's histories
+//! (`docs/curving.md`).
 
 use serde::Serialize;
 
@@ -73,8 +74,12 @@ pub struct CurvingResult {
     pub radius_m: f64,
     /// Speed [m/s].
     pub speed_m_s: f64,
-    /// Uncompensated lateral acceleration V²/R [m/s²].
+    /// Uncompensated lateral acceleration in the track plane, V²cos φ/R − g sin φ [m/s²].
     pub anc_m_s2: f64,
+    /// Cant of the circular part (height of the outer rail over the cant base) [m].
+    pub cant_m: f64,
+    /// Cant deficiency: the extra cant that would balance `anc_m_s2`, anc·b/g [m].
+    pub cant_deficiency_m: f64,
     /// Ψ0 = a/R, a the half wheelbase: the yaw of a wheelset held rigidly in its bogie [rad].
     pub psi0_rad: f64,
     /// Wheels.
@@ -86,9 +91,11 @@ pub struct CurvingResult {
     pub run: RunResult,
 }
 
-/// Run `base` (vehicle, contact; its track and speed replaced) through `track` at
-/// V = √(anc·R), from s = 0 until the vehicle's reference point is in the middle of the
-/// circular part; `half_wheelbase` gives Ψ0 = a/R.
+/// Run `base` (vehicle, contact, irregularities; its track and speed replaced) through
+/// `track` at the speed V whose uncompensated lateral acceleration in the middle of the
+/// circular part is `anc` (V = √(anc·R) without cant; with cant angle φ,
+/// V²cos φ/R − g sin φ = anc), from s = 0 until the vehicle's reference point is in the
+/// middle of the circular part; `half_wheelbase` gives Ψ0 = a/R.
 pub fn curving_run(
     base: &Scenario,
     track: TrackGeometry,
@@ -98,15 +105,25 @@ pub fn curving_run(
 ) -> Result<CurvingResult, String> {
     let (c0, c1, kappa) = circular_part(&track).ok_or("the track has no circular part")?;
     let radius = 1.0 / kappa.abs();
-    let speed = (anc * radius).sqrt();
+    let s_mid = 0.5 * (c0 + c1);
+    // cant angle toward the curve's centre: positive when the outer rail is higher (the
+    // track's cant angle is positive with the left rail higher; a left curve has κ > 0)
+    let phi = -track.cant_angle(s_mid) * kappa.signum();
+    let g = base.vehicle.system.gravity.norm();
+    let speed = (radius * (anc + g * phi.sin()) / phi.cos()).sqrt();
+    if !(speed.is_finite() && speed > 0.0) {
+        return Err(format!(
+            "no speed gives anc = {anc} m/s² with {:.1} mm of cant on R = {radius} m",
+            phi.sin() * track.cant_base * 1e3
+        ));
+    }
+    let cant_base = track.cant_base;
     let mut s = base.clone();
     s.geometry = track;
     s.track_name = track_name.to_string();
-    s.irregularities = None;
     s.impulse = None;
     s.start = 0.0;
     s.speed = SpeedProfile::Constant { speed };
-    let s_mid = 0.5 * (c0 + c1);
     s.duration = s_mid / speed;
     let r = run(&s, &mut |_| {}).map_err(|e| e.to_string())?;
     if let Some(f) = &r.failure {
@@ -180,7 +197,9 @@ pub fn curving_run(
     Ok(CurvingResult {
         radius_m: radius,
         speed_m_s: speed,
-        anc_m_s2: speed * speed / radius,
+        anc_m_s2: speed * speed * phi.cos() / radius - g * phi.sin(),
+        cant_m: phi.sin() * cant_base,
+        cant_deficiency_m: anc * cant_base / g,
         psi0_rad: half_wheelbase / radius,
         wheels,
         wheelsets,

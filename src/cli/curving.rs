@@ -3,11 +3,20 @@
 
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 
 use super::run::ContactArg;
 use crate::analysis::curving::{curving_run, CurvingResult};
 use crate::error::InputError;
+
+/// Irregularity spectra of `raildyn curving --irregularities`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SpectrumArg {
+    /// ERRI B176 low level (good track).
+    ErriB176Low,
+    /// ERRI B176 high level (poor track).
+    ErriB176High,
+}
 
 /// Load cases of `raildyn curving`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -44,14 +53,36 @@ pub struct Args {
     /// Contact level instead of the scenario's (conicity).
     #[arg(long, value_enum)]
     pub contact: Option<ContactArg>,
+    /// Cant of the circular parts [mm] (ramped over the transitions); the speed then gives
+    /// `--anc` as cant deficiency.
+    #[arg(
+        long,
+        value_name = "MM",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    pub cant: f64,
+    /// Track irregularities synthesised from this spectrum over the whole curve (default:
+    /// perfect track).
+    #[arg(long, value_enum, value_name = "SPECTRUM")]
+    pub irregularities: Option<SpectrumArg>,
+    /// Random seed of the irregularities.
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 1,
+        requires = "irregularities"
+    )]
+    pub seed: u64,
     /// Half wheelbase a of the bogies for Ψ0 = a/R [m].
     #[arg(long, value_name = "M", default_value_t = 0.9)]
     pub half_wheelbase: f64,
     /// Run the study's Tables 4.8–4.11 (Level I and Level III cases) beside the seed's values.
-    #[arg(long, conflicts_with_all = ["radius", "contact", "load"])]
+    #[arg(long, conflicts_with_all = ["radius", "contact", "load", "cant", "irregularities"])]
     pub tables: bool,
-    /// With --tables: write curving_tables.json and tables.md into this directory.
-    #[arg(long, value_name = "DIR", requires = "tables")]
+    /// Write the results here: with --tables curving_tables.json and tables.md; otherwise
+    /// one directory per run (`<load>_r<R>`) with its CSV histories and SVG charts.
+    #[arg(long, value_name = "DIR")]
     pub out: Option<std::path::PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
@@ -108,6 +139,35 @@ fn run_tables(a: &Args) -> Result<ExitCode> {
 }
 
 const CLI: &str = "<command line>";
+
+/// Irregularities of `level` with `seed` from 20 m into `track` (ahead of the vehicle's
+/// leading wheelset at the start, so that the static equilibrium is on perfect track) to its
+/// end, faded in over 10 m.
+fn irregularities(
+    level: SpectrumArg,
+    seed: u64,
+    track: &crate::track::geometry::TrackGeometry,
+) -> Result<crate::track::irregularity::IrregularityProfile> {
+    use crate::track::psd::SpectrumLevel;
+    let spectrum = match level {
+        SpectrumArg::ErriB176Low => SpectrumLevel::ErriB176Low,
+        SpectrumArg::ErriB176High => SpectrumLevel::ErriB176High,
+    };
+    let spec = crate::track::synthesis::SynthesisSpec {
+        spectrum: Some(spectrum),
+        psd: None,
+        seed,
+        s_start: track.s_start() + 20.0,
+        length: track.s_end() - track.s_start() - 20.0,
+        step: crate::track::synthesis::DEFAULT_STEP,
+        wavelength_min: crate::track::synthesis::DEFAULT_WAVELENGTH_MIN,
+        wavelength_max: crate::track::synthesis::DEFAULT_WAVELENGTH_MAX,
+        harmonics: None,
+        channels: None,
+        fade_in: 10.0,
+    };
+    Ok(spec.synthesize("--irregularities")?)
+}
 const RADII: [f64; 5] = [60.0, 100.0, 200.0, 400.0, 1000.0];
 
 /// Run `raildyn curving`.
@@ -128,6 +188,14 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
             CLI,
             "--half-wheelbase",
             format!("must be in (0, 10) m, got {}", a.half_wheelbase),
+        )
+        .into());
+    }
+    if !(a.cant.is_finite() && (0.0..=200.0).contains(&a.cant)) {
+        return Err(InputError::new(
+            CLI,
+            "--cant",
+            format!("must be in [0, 200] mm, got {}", a.cant),
         )
         .into());
     }
@@ -169,9 +237,18 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
         }
         for r in &radii {
             let name = format!("curve_r{r:.0}");
-            let track = crate::track::geometry_file::embedded(&name)?;
+            let track = crate::track::geometry_file::embedded_with_cant(&name, a.cant)?;
+            let mut base = base.clone();
+            if let Some(level) = a.irregularities {
+                base.irregularities = Some(irregularities(level, a.seed, &track)?);
+            }
             let res = curving_run(&base, track, &name, a.anc, a.half_wheelbase)
                 .map_err(|e| anyhow::anyhow!("{load}, R = {r} m: {e}"))?;
+            if let Some(dir) = &a.out {
+                let d = dir.join(format!("{load}_r{r:.0}"));
+                crate::report::document::write_artifacts(&d, &super::run::artifacts(&res.run)?)
+                    .with_context(|| format!("writing results into {}", d.display()))?;
+            }
             results.push((load.to_string(), res));
         }
     }

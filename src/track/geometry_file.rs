@@ -161,6 +161,28 @@ pub fn embedded(name: &str) -> Result<TrackGeometry, InputErrors> {
     parse(text, &source)
 }
 
+/// A built-in track with `cant_mm` of cant on every circular section (the transitions then
+/// ramp it linearly from and to the straights), e.g. a study curve with a cant deficiency.
+pub fn embedded_with_cant(name: &str, cant_mm: f64) -> Result<TrackGeometry, InputErrors> {
+    let source = format!("<embedded:{name}, cant {cant_mm} mm>");
+    let (_, text) = EMBEDDED
+        .iter()
+        .find(|(n, _)| *n == name)
+        .ok_or_else(|| InputErrors(vec![InputError::new(&source, "", "no such built-in track")]))?;
+    let mut doc: toml::Table = toml::from_str(text)
+        .map_err(|e| InputErrors(vec![InputError::new(&source, "", e.to_string())]))?;
+    if let Some(toml::Value::Array(sections)) = doc.get_mut("section") {
+        for sec in sections.iter_mut().filter_map(|v| v.as_table_mut()) {
+            if sec.get("kind").and_then(|k| k.as_str()) == Some("curve") {
+                sec.insert("cant_mm".into(), cant_mm.into());
+            }
+        }
+    }
+    let text = toml::to_string(&doc)
+        .map_err(|e| InputErrors(vec![InputError::new(&source, "", e.to_string())]))?;
+    parse(&text, &source)
+}
+
 /// Signed curvature and cant height of a non-transition section (None for a transition).
 fn end_values(spec: &SectionSpec) -> Option<(f64, f64)> {
     match spec.kind {

@@ -75,14 +75,21 @@ impl From<ChannelName> for Channel {
     }
 }
 
+/// Default sample spacing of a synthesis [m].
+pub const DEFAULT_STEP: f64 = 0.25;
+/// Default shortest wavelength [m].
+pub const DEFAULT_WAVELENGTH_MIN: f64 = 3.0;
+/// Default longest wavelength [m] (the D1–D3 bands of EN 13848 together).
+pub const DEFAULT_WAVELENGTH_MAX: f64 = 150.0;
+
 fn default_step() -> f64 {
-    0.25
+    DEFAULT_STEP
 }
 fn default_wavelength_min() -> f64 {
-    3.0
+    DEFAULT_WAVELENGTH_MIN
 }
 fn default_wavelength_max() -> f64 {
-    150.0
+    DEFAULT_WAVELENGTH_MAX
 }
 
 /// Largest number of samples or harmonics accepted (bounds memory and time).
