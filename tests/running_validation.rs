@@ -121,22 +121,8 @@ fn sprung_wheelset_critical_speed_is_bracketed() {
     );
 }
 
-/// Run model `name` over the 420 m of `track` at `speed` (rtol 1e-7) and return the
-/// means over the last 150 m of each element's `signals` (`means[element][signal]`) and the
-/// integrator's step count: the steady values of a curving run whose undamped kinematic
-/// oscillation does not die out.
-fn curve_means(
-    name: &str,
-    track: raildyn::track::geometry::TrackGeometry,
-    speed: f64,
-    elements: &[&str],
-    signals: &[&str],
-) -> (Vec<Vec<f64>>, usize) {
-    let c = curve_run(name, track, speed, elements, signals);
-    (c.means, c.steps)
-}
-
-/// A curving run of [`curve_means`] with its system and final state.
+/// A curving run of [`curve_run`]: the means, the step count, the system and its final
+/// state and time.
 struct CurveRun {
     means: Vec<Vec<f64>>,
     steps: usize,
@@ -145,7 +131,10 @@ struct CurveRun {
     t_end: f64,
 }
 
-/// [`curve_means`], keeping the system and the final state.
+/// Run model `name` over the 420 m of `track` at `speed` (rtol 1e-7): the means over the
+/// last 150 m of each element's `signals` (`means[element][signal]`), the integrator's step
+/// count, the system and the final state. The means are the steady values of a curving run
+/// whose undamped kinematic oscillation does not die out.
 fn curve_run(
     name: &str,
     track: raildyn::track::geometry::TrackGeometry,
@@ -213,7 +202,8 @@ fn free_wheelset_curving_offset_and_mirror() {
     let expect = pure_rolling_offset(0.46, 0.75, 0.2, 1.0 / 500.0);
     let mut results = Vec::new();
     for t in [track.clone(), track.mirrored()] {
-        let (m, steps) = curve_means("free_wheelset.toml", t, 5.0, &["contact"], &["y", "yaw"]);
+        let c = curve_run("free_wheelset.toml", t, 5.0, &["contact"], &["y", "yaw"]);
+        let (m, steps) = (c.means, c.steps);
         let (y, yaw) = (m[0][0], m[0][1]);
         eprintln!(
             "mean offset {y:.6e} (pure rolling {expect:.6e}), mean yaw {yaw:.3e}, steps {steps}"
@@ -435,13 +425,14 @@ fn rigid_bogie_steady_curving_matches_linear_theory() {
     let expect = bogie.steady_curving(1.0 / 500.0, 0.0, 0.0);
     let mut results = Vec::new();
     for t in [track.clone(), track.mirrored()] {
-        let (m, _) = curve_means(
+        let m = curve_run(
             "rigid_bogie.toml",
             t,
             5.0,
             &["contact_1", "contact_2"],
             &["y", "yaw", "sum_y"],
-        );
+        )
+        .means;
         eprintln!(
             "rigid bogie: y {:.4e} {:.4e} (theory {:.4e} at the wheelsets), yaw {:.4e} {:.4e} (theory {:.4e} {:.4e}), ΣY {:.1} {:.1} N (theory {:.1} {:.1})",
             m[0][0], m[1][0], expect.offset, m[0][1], m[1][1], expect.yaw_leading,

@@ -348,49 +348,25 @@ pub fn integrate_monitored(
     settings: &OdeSettings,
     progress: &mut Monitor<'_>,
 ) -> Run {
+    // the structural integrator for one matrix / linear-solver pair
+    macro_rules! with {
+        ($m:ty, $ls:ty) => {
+            structural!($m, $ls, system, y0, t0, t_end, dt_out, settings, progress)
+        };
+    }
     match (settings.jacobian, settings.linear_solver) {
         (JacobianScheme::DenseFd, _) => {
             integrate_dense_fd(system, y0, t0, t_end, dt_out, settings, progress)
         }
         (JacobianScheme::Structural, LinearSolver::Blocked) => {
             let _bodies = super::linear::for_bodies(system.n_bodies());
-            structural!(
-                NalgebraMat<f64>,
-                super::linear::BlockedLu,
-                system,
-                y0,
-                t0,
-                t_end,
-                dt_out,
-                settings,
-                progress
-            )
+            with!(NalgebraMat<f64>, super::linear::BlockedLu)
         }
         (JacobianScheme::Structural, LinearSolver::Dense) => {
-            structural!(
-                NalgebraMat<f64>,
-                NalgebraLU<f64>,
-                system,
-                y0,
-                t0,
-                t_end,
-                dt_out,
-                settings,
-                progress
-            )
+            with!(NalgebraMat<f64>, NalgebraLU<f64>)
         }
         (JacobianScheme::Structural, LinearSolver::Sparse) => {
-            structural!(
-                FaerSparseMat<f64>,
-                FaerSparseLU<f64>,
-                system,
-                y0,
-                t0,
-                t_end,
-                dt_out,
-                settings,
-                progress
-            )
+            with!(FaerSparseMat<f64>, FaerSparseLU<f64>)
         }
     }
 }
