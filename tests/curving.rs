@@ -141,3 +141,45 @@ fn canted_curve_balances_the_uncompensated_acceleration() {
     }
     assert!(speeds[1] > speeds[0] * 1.2, "{speeds:?}");
 }
+
+/// Catches a quasi-static curving state that misses the curve's inertial terms or a
+/// wheelset: the laden wagon's frictionless steady state at R = 400 m exists, its
+/// wheelsets' lateral forces on the track sum to M·anc within 1 %, its two bogies (the same
+/// geometry, no friction memory) sit alike, and its offsets are those of the dynamic run
+/// within 5 % (the friction of the dynamic run changes the yaws, not the offsets).
+#[test]
+fn quasi_static_state_of_the_wagon_in_the_curve() {
+    let track = geometry_file::embedded("curve_r400").unwrap();
+    let r = curving_run(&base("laden"), track, "curve_r400", 0.6, 0.9).unwrap();
+    assert!(r.quasi_static_note.is_none(), "{:?}", r.quasi_static_note);
+    let q: Vec<_> = r
+        .wheelsets
+        .iter()
+        .map(|w| w.quasi_static.expect("every wheelset"))
+        .collect();
+    let mass = r.run.weight_n / 9.80665;
+    let sum: f64 = q.iter().map(|w| w.sum_y_n).sum();
+    eprintln!(
+        "quasi-static: Σ ΣY {sum:.0} N against M·anc {:.0} N; {q:?}",
+        mass * 0.6
+    );
+    assert!((sum.abs() / (mass * 0.6) - 1.0).abs() < 0.01);
+    for (a, b) in [(0, 2), (1, 3)] {
+        assert!(
+            (q[a].y_m / q[b].y_m - 1.0).abs() < 1e-3,
+            "{:?} {:?}",
+            q[a],
+            q[b]
+        );
+        assert!((q[a].yaw_rad / q[b].yaw_rad - 1.0).abs() < 1e-2);
+    }
+    for (w, qs) in r.wheelsets.iter().zip(&q) {
+        assert!(
+            (qs.y_m / w.y_mid_m - 1.0).abs() < 0.05,
+            "ws{}: {} vs {}",
+            w.index,
+            qs.y_m,
+            w.y_mid_m
+        );
+    }
+}

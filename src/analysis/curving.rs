@@ -65,6 +65,20 @@ pub struct WheelsetCurving {
     pub y_mid_m: f64,
     /// ΣY at the middle of the circular part (20 m mean), positive toward +y [N].
     pub sum_y_mid_n: f64,
+    /// Quasi-static (frictionless steady) state at the end of the run
+    /// ([`crate::analysis::track_statics::steady_state_on_track`]), if it was found.
+    pub quasi_static: Option<QuasiStatic>,
+}
+
+/// A wheelset in the quasi-static steady state of the curve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct QuasiStatic {
+    /// Lateral displacement relative to the track [m].
+    pub y_m: f64,
+    /// Yaw relative to the track [rad].
+    pub yaw_rad: f64,
+    /// ΣY, positive toward +y [N].
+    pub sum_y_n: f64,
 }
 
 /// One curving run.
@@ -86,6 +100,8 @@ pub struct CurvingResult {
     pub wheels: Vec<WheelCurving>,
     /// Wheelsets.
     pub wheelsets: Vec<WheelsetCurving>,
+    /// Why the quasi-static state is missing, when it is.
+    pub quasi_static_note: Option<String>,
     /// The run itself (histories, solver counters).
     #[serde(skip)]
     pub run: RunResult,
@@ -132,6 +148,10 @@ pub fn curving_run(
             f.t, f.s, f.reason
         ));
     }
+    let (quasi, quasi_static_note) = match quasi_static(&s, &r) {
+        Ok(q) => (q, None),
+        Err(e) => (Vec::new(), Some(e)),
+    };
     let hw = r.history("wheels").ok_or("no wheel history")?;
     let hs = r.history("wheelsets").ok_or("no wheelset history")?;
     let s_col = hw.column(1);
@@ -192,6 +212,7 @@ pub fn curving_run(
             yaw_peak_rad: yaw.iter().fold(0.0f64, |a, v| a.max(v.abs())),
             y_mid_m: tail_mean(&s_col, &yl, STEADY_WINDOW),
             sum_y_mid_n: tail_mean(&s_col, &sum_y_signed, STEADY_WINDOW),
+            quasi_static: quasi.iter().find(|(j, _)| *j == i).map(|(_, q)| *q),
         });
     }
     Ok(CurvingResult {
@@ -203,8 +224,40 @@ pub fn curving_run(
         psi0_rad: half_wheelbase / radius,
         wheels,
         wheelsets,
+        quasi_static_note,
         run: r,
     })
+}
+
+/// The quasi-static state of scenario `s`'s system at the end of run `r`, per wheelset
+/// (index, state) read from its track contact element (`track_contact_<index>`).
+fn quasi_static(s: &Scenario, r: &RunResult) -> Result<Vec<(u32, QuasiStatic)>, String> {
+    use crate::analysis::track_statics::steady_state_on_track;
+    if r.final_state.is_empty() {
+        return Err("the run has no final state".into());
+    }
+    let rs = super::running::build(s).map_err(|e| e.to_string())?;
+    let sys = &rs.system;
+    let (y, _) = steady_state_on_track(sys, &r.final_state, r.duration_s, &Default::default())
+        .map_err(|e| e.to_string())?;
+    let mut ws = crate::system::Workspace::new(sys);
+    let mut dy = vec![0.0; sys.n_states()];
+    sys.rhs_into(r.duration_s, &y, &mut ws, &mut dy);
+    Ok(r.wheelsets
+        .iter()
+        .filter_map(|w| {
+            let e = sys.element_id(&format!("track_contact_{}", w.index))?;
+            let sig = |n: &str| sys.signal_by_name(&ws, e, n);
+            Some((
+                w.index,
+                QuasiStatic {
+                    y_m: sig("y")?,
+                    yaw_rad: sig("yaw")?,
+                    sum_y_n: sig("sum_y")?,
+                },
+            ))
+        })
+        .collect())
 }
 
 /// Distance over which the steady values at the middle of the circular part are averaged

@@ -401,6 +401,9 @@ pub struct RunResult {
     /// Time histories.
     #[serde(skip)]
     pub histories: Vec<History>,
+    /// State at the last sample (empty if there is none).
+    #[serde(skip)]
+    pub final_state: Vec<f64>,
 }
 
 impl RunResult {
@@ -567,6 +570,7 @@ pub fn run(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<RunResult, Run
         },
         failure,
         histories,
+        final_state: run.trajectory.y.last().cloned().unwrap_or_default(),
     })
 }
 
