@@ -2,22 +2,15 @@
 //! exit codes.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn raildyn() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_raildyn"))
-}
+#[path = "common/cli.rs"]
+mod cli;
+use cli::{raildyn, temp_dir};
 
 fn data(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data")
         .join(rel)
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("raildyn-cli-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 /// `conicity --json` prints exactly the keys of issue 4 with ŷ = 1…10 mm, and writes the

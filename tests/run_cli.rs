@@ -3,33 +3,10 @@
 //! stop early (exit 1, partial histories kept). Each run is short (release build).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn raildyn() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_raildyn"))
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("raildyn-run-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-/// Run raildyn with `args`, assert it succeeded, and parse its standard output as JSON.
-fn json_ok(args: &[&str]) -> serde_json::Value {
-    let out = raildyn().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+#[path = "common/cli.rs"]
+mod cli;
+use cli::{json_ok, raildyn, stderr, temp_dir};
 
 const BASE: &str = r#"
 vehicle = "y25_tare"

@@ -1,23 +1,11 @@
 //! The `static` and `slant` commands: JSON layout of issue 3, output files, bad input
 //! (exit code 2 with file, field and reason), and the parameter sets of the model files.
 
-use std::process::Command;
-
 use raildyn::model;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_raildyn"))
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = bin().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+#[path = "common/cli.rs"]
+mod cli;
+use cli::{json_ok as json, raildyn as bin};
 
 /// Catches a JSON layout that drifts from the one issue 3 specifies.
 #[test]

@@ -89,24 +89,23 @@ pub struct Args {
     pub json: bool,
 }
 
+/// The embedded Y25 scenario of `load`, with the vehicle of `--model` if given.
+fn base_scenario(load: &str, a: &Args) -> Result<crate::scenario::Scenario> {
+    let mut b = crate::scenario::embedded(&format!("y25_{load}_straight"))?;
+    if let Some(m) = &a.model {
+        b.vehicle = crate::model::load(m)?;
+    }
+    Ok(b)
+}
+
 /// `--tables`: the study's curving tables.
 fn run_tables(a: &Args) -> Result<ExitCode> {
     use crate::analysis::curving_study as cs;
     let mut bases = Vec::new();
     for load in ["tare", "laden"] {
-        let mut b = crate::scenario::embedded(&format!("y25_{load}_straight"))?;
-        if let Some(m) = &a.model {
-            b.vehicle = crate::model::load(m)?;
-        }
-        bases.push((load, b));
+        bases.push((load, base_scenario(load, a)?));
     }
-    let base = |load: &str| -> std::result::Result<crate::scenario::Scenario, String> {
-        bases
-            .iter()
-            .find(|(l, _)| *l == load)
-            .map(|(_, b)| b.clone())
-            .ok_or_else(|| format!("no scenario for {load}"))
-    };
+    let base = super::scenario_lookup(&bases);
     let bars = super::progress::Bars::new();
     let pb = bars.bar("curving tables");
     pb.set_length(cs::runs().len() as u64);
@@ -221,19 +220,9 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
     };
     let mut results: Vec<(String, CurvingResult)> = Vec::new();
     for load in loads {
-        let mut base = crate::scenario::embedded(&format!("y25_{load}_straight"))?;
-        if let Some(m) = &a.model {
-            base.vehicle = crate::model::load(m)?;
-        }
+        let mut base = base_scenario(load, &a)?;
         if let Some(c) = a.contact {
-            base.contact.level = Some(
-                match c {
-                    ContactArg::Linear => "linear",
-                    ContactArg::Conicity => "conicity",
-                    ContactArg::Profile => "profile",
-                }
-                .into(),
-            );
+            base.contact.level = Some(c.name().into());
         }
         for r in &radii {
             let name = format!("curve_r{r:.0}");

@@ -110,6 +110,20 @@ pub(crate) fn fmt_num(v: f64) -> String {
     }
 }
 
+/// The study runners' scenario of a load case, from the scenarios prepared (and checked)
+/// before the parallel runs.
+pub(crate) fn scenario_lookup<'a>(
+    bases: &'a [(&'static str, crate::scenario::Scenario)],
+) -> impl Fn(&str) -> Result<crate::scenario::Scenario, String> + Sync + 'a {
+    move |load| {
+        bases
+            .iter()
+            .find(|(l, _)| *l == load)
+            .map(|(_, s)| s.clone())
+            .ok_or_else(|| format!("no scenario for load {load}"))
+    }
+}
+
 /// Write text to stdout, turning a closed pipe into an error the caller maps to exit 0.
 pub(crate) fn print_out(text: &str) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();

@@ -26,7 +26,8 @@ pub enum ContactArg {
 }
 
 impl ContactArg {
-    fn name(self) -> &'static str {
+    /// The level's name in a scenario file.
+    pub(crate) fn name(self) -> &'static str {
         match self {
             ContactArg::Linear => "linear",
             ContactArg::Conicity => "conicity",

@@ -166,13 +166,7 @@ fn run_study(a: &Args, which: Study, search: SearchSettings) -> Result<ExitCode>
     for &load in loads {
         bases.push((load.name(), scenario_for(&a.run_args(load))?));
     }
-    let base = |load: &str| -> std::result::Result<crate::scenario::Scenario, String> {
-        bases
-            .iter()
-            .find(|(l, _)| *l == load)
-            .map(|(_, s)| s.clone())
-            .ok_or_else(|| format!("no scenario for load {load}"))
-    };
+    let base = super::scenario_lookup(&bases);
     let settings = StudySettings {
         search,
         eigen_range: (search.range.0, search.range.1),

@@ -167,7 +167,8 @@ impl Factors {
                 }
             }
         }
-        let (info, _) = factor::lu_in_place(
+        // a zero or non-finite pivot is found on the diagonal below
+        factor::lu_in_place(
             self.lu.as_mut(),
             &mut self.perm,
             &mut self.perm_inv,
@@ -175,7 +176,6 @@ impl Factors {
             MemStack::new(&mut self.scratch),
             Default::default(),
         );
-        let _ = info;
         if (0..nr).any(|i| self.lu[(i, i)] == 0.0 || !self.lu[(i, i)].is_finite()) {
             self.singular = true;
         }
