@@ -53,7 +53,8 @@ fn geometry(c: &mut Criterion) {
 }
 
 /// Online solver with and without yaw (issue 11): the linearised start of the yawed
-/// lowest-point search against the plain fixed-point iteration (the former solver), same run.
+/// lowest-point search against the plain fixed-point iteration, and the roll iteration on
+/// tracked minima against full scans at every iterate (the former solvers), same run.
 fn yawed_geometry(c: &mut Criterion) {
     let pair = WheelRailPair::symmetric(&s1002(), &rail_60e1(), TrackSetup::default())
         .expect("built-in profiles");
@@ -61,6 +62,13 @@ fn yawed_geometry(c: &mut Criterion) {
         .clone()
         .with_options(GeometryOptions {
             yaw_linearised_start: false,
+            ..GeometryOptions::default()
+        })
+        .expect("options");
+    let full_scans = pair
+        .clone()
+        .with_options(GeometryOptions {
+            track_minima: false,
             ..GeometryOptions::default()
         })
         .expect("options");
@@ -74,6 +82,12 @@ fn yawed_geometry(c: &mut Criterion) {
         });
         c.bench_function(&format!("solve_y{mm:.0}mm_yaw4mrad_plain_iteration"), |b| {
             b.iter(|| plain.solve(black_box(y), black_box(4e-3)))
+        });
+        c.bench_function(&format!("solve_y{mm:.0}mm_yaw0_full_scans"), |b| {
+            b.iter(|| full_scans.solve(black_box(y), black_box(0.0)))
+        });
+        c.bench_function(&format!("solve_y{mm:.0}mm_yaw4mrad_full_scans"), |b| {
+            b.iter(|| full_scans.solve(black_box(y), black_box(4e-3)))
         });
     }
     let small = GeometryTable2d::build(&pair, 0.01, 0.1e-3, 0.02, 1e-3).expect("2-D table");
@@ -89,6 +103,9 @@ fn yawed_geometry(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("build_201x41_y10mm_yaw20mrad", |b| {
         b.iter(|| GeometryTable2d::build(&pair, 0.01, 0.1e-3, 0.02, 1e-3).expect("2-D table"))
+    });
+    group.bench_function("build_201x41_y10mm_yaw20mrad_full_scans", |b| {
+        b.iter(|| GeometryTable2d::build(&full_scans, 0.01, 0.1e-3, 0.02, 1e-3).expect("2-D table"))
     });
     group.finish();
 }

@@ -1,13 +1,17 @@
 //! Yawed contact geometry: the linearised start of the lowest-point search against the
-//! plain fixed-point iteration, and the (y, ψ) table against the online solver (issue 11,
-//! part 3).
+//! plain fixed-point iteration, the roll iteration on tracked minima against full scans,
+//! and the (y, ψ) table against the online solver (issue 11, part 3).
+
+use std::path::Path;
 
 use raildyn::contact::geometry::{GeometryOptions, WheelRailPair, WheelsetContact};
 use raildyn::contact::geometry_table::ContactGeometryTable;
 use raildyn::contact::geometry_table_2d::GeometryTable2d;
+use raildyn::contact::profile::{ProfileKind, Smoothing};
+use raildyn::contact::profile_io::load_profile;
 use raildyn::contact::rail_60e1::rail_60e1;
 use raildyn::contact::s1002::s1002;
-use raildyn::contact::track_setup::TrackSetup;
+use raildyn::contact::track_setup::{RailInclination, TrackSetup};
 
 fn pair() -> WheelRailPair {
     WheelRailPair::symmetric(&s1002(), &rail_60e1(), TrackSetup::default()).unwrap()
@@ -67,6 +71,96 @@ fn linearised_start_matches_fixed_point_iteration() {
     );
     assert!(worst_core < 5e-9, "{worst_core}");
     assert!(worst < 1e-6, "{worst}");
+}
+
+fn profile(name: &str, kind: ProfileKind) -> raildyn::contact::profile::Profile {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/profiles")
+        .join(name);
+    load_profile(&path, kind, Smoothing::default()).unwrap()
+}
+
+/// The roll iteration on tracked minima gives the solution of the iteration on full
+/// profile scans: roll and rise within 1e-11 (rad, m), Δr within 1e-8 m, contact positions
+/// and angles within 1e-6 (the position along a flat gap minimum is ill-conditioned), the same
+/// secondary contacts, on three pairs (S1002 on the built-in 60E1 at
+/// 1:40; the Manchester benchmark's S1002 on its UIC60 file; a worn UIC 519 wheel B on
+/// the left and H on the right on rail A without inclination, asymmetric) over
+/// y = −10…10 mm in 0.25 mm steps (through the tread–flange jumps) and ψ = 0, ±8, ±25 mrad.
+/// Catches a tracked minimum that stops on the wrong local minimum, or a check at the root
+/// that lets it through.
+#[test]
+fn tracked_minima_match_full_scans() {
+    let bench = WheelRailPair::symmetric(
+        &profile("MBench_S1002_v3.prw", ProfileKind::Wheel),
+        &profile("MBench_UIC60_v3.prr", ProfileKind::Rail),
+        TrackSetup::default(),
+    )
+    .unwrap();
+    let worn = WheelRailPair::new(
+        [
+            profile("uic519/RUIC519B.dat", ProfileKind::Wheel),
+            profile("uic519/RUIC519H.dat", ProfileKind::Wheel),
+        ],
+        [
+            &profile("uic519/SUIC519A.dat", ProfileKind::Rail),
+            &profile("uic519/SUIC519A.dat", ProfileKind::Rail),
+        ],
+        TrackSetup {
+            inclination: RailInclination::None,
+            ..TrackSetup::default()
+        },
+    )
+    .unwrap();
+    for (name, tracked) in [
+        ("S1002/60E1", pair()),
+        ("MBench", bench),
+        ("UIC519 B/H", worn),
+    ] {
+        let full = tracked
+            .clone()
+            .with_options(GeometryOptions {
+                track_minima: false,
+                ..GeometryOptions::default()
+            })
+            .unwrap();
+        let (mut core, mut dr, mut worst, mut n_second) = (0.0_f64, 0.0_f64, 0.0_f64, 0);
+        for k in -40..=40 {
+            let y = k as f64 * 0.25e-3;
+            for yaw in [0.0, -8e-3, 8e-3, -25e-3, 25e-3] {
+                let (a, b) = (tracked.solve(y, yaw), full.solve(y, yaw));
+                let (a, b) = match (a, b) {
+                    (Ok(a), Ok(b)) => (a, b),
+                    (Err(e), Err(f)) => {
+                        assert_eq!(e, f, "{name} y = {y}, ψ = {yaw}");
+                        continue;
+                    }
+                    (a, b) => panic!("{name} y = {y}, ψ = {yaw}: {a:?} against {b:?}"),
+                };
+                core = core
+                    .max((a.roll - b.roll).abs())
+                    .max((a.rise - b.rise).abs());
+                dr = dr.max((a.delta_r() - b.delta_r()).abs());
+                worst = worst.max(difference(&a, &b));
+                for (p, q) in [(&a.left, &b.left), (&a.right, &b.right)] {
+                    assert_eq!(
+                        p.secondary.is_some(),
+                        q.secondary.is_some(),
+                        "{name} y = {y}, ψ = {yaw}: secondary contact"
+                    );
+                    n_second += usize::from(p.secondary.is_some());
+                }
+            }
+        }
+        eprintln!(
+            "{name}: tracked minima against full scans: roll, rise within {core:.1e}; \
+             Δr within {dr:.1e}; positions, angles within {worst:.1e}; \
+             {n_second} secondary contacts"
+        );
+        assert!(core < 1e-11, "{name}: {core}");
+        assert!(dr < 1e-8, "{name}: {dr}");
+        assert!(worst < 1e-6, "{name}: {worst}");
+    }
 }
 
 /// The (y, ψ) table reproduces the solver at its nodes exactly, equals the 1-D table on its

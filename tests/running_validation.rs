@@ -297,7 +297,7 @@ fn profile_contact_crosses_the_jumps() {
         rtol: 1e-5,
         ..OdeSettings::default()
     };
-    let run = integrate(&sys, &y0, 0.0, 1.0, 0.002, &settings, &mut |_| {});
+    let run = integrate(&sys, &y0, 0.0, 1.0, 0.0005, &settings, &mut |_| {});
     assert!(
         matches!(run.outcome, raildyn::solver::Outcome::Completed),
         "{:?}",

@@ -168,6 +168,12 @@ pub struct GeometryOptions {
     /// six). `false` gives the plain fixed-point iteration from θ = 0 to 1e-14 rad (the
     /// solver before issue 11, kept for checks and the benchmark comparison).
     pub yaw_linearised_start: bool,
+    /// Roll iteration on tracked minima: the gap minima found by the full profile scan at
+    /// roll 0 are followed by local searches while the roll angle is solved, and one full
+    /// scan at the solved roll checks them (any difference reruns the iteration on full
+    /// scans). `false` scans the whole profile at every roll iterate (the solver before
+    /// this option, kept for checks and the benchmark comparison).
+    pub track_minima: bool,
 }
 
 impl Default for GeometryOptions {
@@ -179,6 +185,7 @@ impl Default for GeometryOptions {
             secondary_min_separation: 3e-3,
             neglect_roll: false,
             yaw_linearised_start: true,
+            track_minima: true,
         }
     }
 }
@@ -309,51 +316,61 @@ impl WheelRailPair {
 
     fn solve_absolute(&self, y: f64, yaw: f64) -> Result<WheelsetContact, GeometryError> {
         let y_mm = y * 1e3;
-        let min_gap =
-            |side: Side, roll: f64| self.minima(side, y, roll, yaw, false).map(|m| m.best);
-        let balance = |roll: f64| match (min_gap(Side::Left, roll), min_gap(Side::Right, roll)) {
-            (Some(l), Some(r)) => l.gap - r.gap,
-            _ => f64::NAN,
+        let no_contact = |side: Side| GeometryError::NoContact { side, y_mm };
+        let at_zero = [Side::Left, Side::Right]
+            .map(|side| self.minima_within(side, y, 0.0, yaw, TRACK_MARGIN, false));
+        let ((l, gap_l), (r, gap_r)) =
+            match at_zero.map(|m| m.map(|m| (m.seeds(TRACK_MARGIN), m.best.gap))) {
+                [Some(l), Some(r)] => (l, r),
+                [None, _] => return Err(no_contact(Side::Left)),
+                _ => return Err(no_contact(Side::Right)),
+            };
+        let final_minima = |roll: f64| {
+            Ok::<_, GeometryError>((
+                self.minima(Side::Left, y, roll, yaw, true)
+                    .ok_or(no_contact(Side::Left))?,
+                self.minima(Side::Right, y, roll, yaw, true)
+                    .ok_or(no_contact(Side::Right))?,
+            ))
         };
-        if min_gap(Side::Left, 0.0).is_none() {
-            return Err(GeometryError::NoContact {
-                side: Side::Left,
-                y_mm,
-            });
-        }
-        if min_gap(Side::Right, 0.0).is_none() {
-            return Err(GeometryError::NoContact {
-                side: Side::Right,
-                y_mm,
-            });
-        }
-        // The left gap grows with roll, the right one shrinks: bracket and solve.
-        let mut half = 0.01;
-        let roll = if self.options.neglect_roll {
-            0.0
+        let (roll, left, right) = if self.options.neglect_roll {
+            let (l, r) = final_minima(0.0)?;
+            (0.0, l, r)
         } else {
-            loop {
-                if let Some(r) = brent_root(balance, -half, half, 1e-13) {
-                    break r;
-                }
-                half *= 2.0;
-                if half > 0.2 {
-                    return Err(GeometryError::Roll { y_mm });
+            // The left gap grows with roll about as fast as the right one shrinks, each at
+            // the lateral distance of its contact point from the centre (≈ 0.75 m).
+            let guess =
+                -(gap_l - gap_r) / (2.0 * self.tape_circle_offset(Side::Left).abs().max(0.1));
+            let tracked = self.options.track_minima.then(|| {
+                let mut balance = |roll: f64| {
+                    self.tracked_gap(Side::Left, &l, y, roll, yaw)
+                        - self.tracked_gap(Side::Right, &r, y, roll, yaw)
+                };
+                let roll = self.bracket_roll_near(y_mm, guess, &mut balance).ok()?;
+                let gaps = [
+                    self.tracked_gap(Side::Left, &l, y, roll, yaw),
+                    self.tracked_gap(Side::Right, &r, y, roll, yaw),
+                ];
+                let (left, right) = final_minima(roll).ok()?;
+                // The tracked minima must balance at the root and be the full scan's there (a
+                // seed that changed basin between iterates can fake a sign change).
+                ((gaps[0] - gaps[1]).abs() <= TRACK_CHECK
+                    && (left.best.gap - gaps[0]).abs() <= TRACK_CHECK
+                    && (right.best.gap - gaps[1]).abs() <= TRACK_CHECK)
+                    .then_some((roll, left, right))
+            });
+            match tracked.flatten() {
+                Some(found) => found,
+                None => {
+                    #[cfg(test)]
+                    FULL_RESOLVES.with(|c| c.set(c.get() + 1));
+                    let roll =
+                        self.bracket_roll(y_mm, &mut |roll| self.full_balance(y, roll, yaw))?;
+                    let (l, r) = final_minima(roll)?;
+                    (roll, l, r)
                 }
             }
         };
-        let left = self
-            .minima(Side::Left, y, roll, yaw, true)
-            .ok_or(GeometryError::NoContact {
-                side: Side::Left,
-                y_mm,
-            })?;
-        let right =
-            self.minima(Side::Right, y, roll, yaw, true)
-                .ok_or(GeometryError::NoContact {
-                    side: Side::Right,
-                    y_mm,
-                })?;
         let z_centre = -0.5 * (left.best.gap + right.best.gap);
         let finish = |m: &Minima, side: Side| {
             let base = m.best.gap;
@@ -379,6 +396,105 @@ impl WheelRailPair {
             left: finish(&left, Side::Left),
             right: finish(&right, Side::Right),
         })
+    }
+
+    /// Root of a roll balance (left minus right minimum gap, growing with roll) by Brent's
+    /// method, the bracket widened from ±0.01 to ±0.2 rad.
+    fn bracket_roll(
+        &self,
+        y_mm: f64,
+        balance: &mut dyn FnMut(f64) -> f64,
+    ) -> Result<f64, GeometryError> {
+        let mut half = 0.01;
+        loop {
+            if let Some(r) = brent_root(&mut *balance, -half, half, 1e-13) {
+                return Ok(r);
+            }
+            half *= 2.0;
+            if half > 0.2 {
+                return Err(GeometryError::Roll { y_mm });
+            }
+        }
+    }
+
+    /// Root of a roll balance by Brent's method in a bracket about `guess` [rad], widened
+    /// from ±0.1 mrad until it changes sign or exceeds ±0.2 rad about zero.
+    fn bracket_roll_near(
+        &self,
+        y_mm: f64,
+        guess: f64,
+        balance: &mut dyn FnMut(f64) -> f64,
+    ) -> Result<f64, GeometryError> {
+        let mut half = 1e-4;
+        loop {
+            let (lo, hi) = ((guess - half).max(-0.2), (guess + half).min(0.2));
+            if let Some(r) = brent_root(&mut *balance, lo, hi, 1e-13) {
+                return Ok(r);
+            }
+            if lo <= -0.2 && hi >= 0.2 {
+                return Err(GeometryError::Roll { y_mm });
+            }
+            half *= 4.0;
+        }
+    }
+
+    /// Left minus right minimum gap at `roll`, each from a full profile scan.
+    fn full_balance(&self, y: f64, roll: f64, yaw: f64) -> f64 {
+        let gap = |side: Side| self.minima(side, y, roll, yaw, false).map(|m| m.best.gap);
+        match (gap(Side::Left), gap(Side::Right)) {
+            (Some(l), Some(r)) => l - r,
+            _ => f64::NAN,
+        }
+    }
+
+    /// Smallest gap over the tracked minima of one side at `roll`: from where it was found
+    /// at roll 0, each seed walks downhill in scan steps and is refined by Brent's method.
+    /// A pure function of `roll` (seeds are not moved), so the root finder sees one
+    /// function. Infinite when no seed finds the rail.
+    fn tracked_gap(&self, side: Side, seeds: &Seeds, y: f64, roll: f64, yaw: f64) -> f64 {
+        let (s0, s1) = self.wheels[idx(side)].s_range();
+        let step = self.options.scan_step;
+        let g = |s: f64| {
+            if s < s0 || s > s1 {
+                return f64::INFINITY;
+            }
+            self.gap_at(side, s, y, roll, yaw)
+                .map_or(f64::INFINITY, |v| v.0)
+        };
+        let mut best = f64::INFINITY;
+        for seed in &seeds.s[..seeds.n] {
+            let mut s = *seed;
+            let mut v = g(s);
+            // A seed off the rail at this roll restarts from the nearest point on it.
+            for k in 1..=MAX_TRACK_STEPS {
+                if v.is_finite() {
+                    break;
+                }
+                let d = k as f64 * step;
+                (s, v) = [(*seed - d, g(*seed - d)), (*seed + d, g(*seed + d))]
+                    .into_iter()
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .unwrap_or((s, v));
+            }
+            let (mut vl, mut vr) = (g(s - step), g(s + step));
+            for _ in 0..MAX_TRACK_STEPS {
+                if vl < v && vl <= vr {
+                    s -= step;
+                    (vr, v, vl) = (v, vl, g(s - step));
+                } else if vr < v {
+                    s += step;
+                    (vl, v, vr) = (v, vr, g(s + step));
+                } else {
+                    break;
+                }
+            }
+            if !v.is_finite() {
+                continue;
+            }
+            let (_, gm) = brent_min(g, (s - step).max(s0), (s + step).min(s1), 1e-10);
+            best = best.min(gm.min(v));
+        }
+        best
     }
 
     /// Gap (centre height 0) of the wheel circle at profile coordinate `s`, and (sin θ,
@@ -459,8 +575,28 @@ impl WheelRailPair {
         out
     }
 
-    /// Local minima of the gap over the wheel profile for one side.
+    /// Local minima of the gap over the wheel profile for one side; the secondary contact
+    /// when `want_second`.
     fn minima(&self, side: Side, y: f64, roll: f64, yaw: f64, want_second: bool) -> Option<Minima> {
+        let margin = if want_second {
+            self.options.secondary_max_gap + 2e-5
+        } else {
+            2e-5
+        };
+        self.minima_within(side, y, roll, yaw, margin, want_second)
+    }
+
+    /// Local minima of the gap over the wheel profile for one side: a coarse scan, and the
+    /// minima within `margin` of the lowest refined by Brent's method.
+    fn minima_within(
+        &self,
+        side: Side,
+        y: f64,
+        roll: f64,
+        yaw: f64,
+        margin: f64,
+        want_second: bool,
+    ) -> Option<Minima> {
         let wheel = &self.wheels[idx(side)];
         let (s0, s1) = wheel.s_range();
         let step = self.options.scan_step;
@@ -500,11 +636,6 @@ impl WheelRailPair {
         if !coarse_best.is_finite() {
             return None;
         }
-        let margin = if want_second {
-            self.options.secondary_max_gap + 2e-5
-        } else {
-            2e-5
-        };
         let mut cands: [Candidate; 16] = [Candidate::default(); 16];
         let mut nc = 0;
         for &(s, v) in &local[..n_local] {
@@ -538,7 +669,12 @@ impl WheelRailPair {
         } else {
             None
         };
-        Some(Minima { best, second })
+        Some(Minima {
+            best,
+            second,
+            cands,
+            n_cands: nc,
+        })
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -611,11 +747,77 @@ struct Candidate {
 struct Minima {
     best: Candidate,
     second: Option<Candidate>,
+    /// Every refined candidate (the first `n_cands`).
+    cands: [Candidate; 16],
+    n_cands: usize,
 }
+
+impl Minima {
+    /// The candidates within `margin` of the best, as seeds for tracking.
+    fn seeds(&self, margin: f64) -> Seeds {
+        let mut seeds = Seeds::default();
+        for c in &self.cands[..self.n_cands] {
+            if c.gap <= self.best.gap + margin && seeds.n < seeds.s.len() {
+                seeds.s[seeds.n] = c.s;
+                seeds.n += 1;
+            }
+        }
+        seeds
+    }
+}
+
+/// Gap minima followed through the roll iteration: profile coordinates [m].
+#[derive(Debug, Clone, Copy, Default)]
+struct Seeds {
+    s: [f64; 16],
+    n: usize,
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Roll solves rerun on full scans because the tracked minima disagreed (tests only).
+    static FULL_RESOLVES: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// Gap margin within which the minima at roll 0 are tracked through the roll iteration
+/// [m]: a roll change of 0.02 rad moves two points 50 mm apart by 1 mm against each other.
+const TRACK_MARGIN: f64 = 2e-3;
+/// Largest difference between the tracked minima of the two sides, and between a tracked
+/// minimum and the full scan's, at the solved roll [m].
+const TRACK_CHECK: f64 = 1e-11;
+/// Most scan steps a tracked minimum may move per roll iterate (10 mm at 0.25 mm).
+const MAX_TRACK_STEPS: usize = 40;
 
 fn idx(side: Side) -> usize {
     match side {
         Side::Left => 0,
         Side::Right => 1,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{rail_60e1::rail_60e1, s1002::s1002};
+
+    /// The tracked roll iteration stands on its own: over y = −10…10 mm (tread, the jump
+    /// to the flange root, flange) and yaw 0, ±5, ±20 mrad, fewer than 5 % of the solves
+    /// need the rerun on full scans. Catches tracking that loses its minimum (correct
+    /// results through the fallback, but at the old cost).
+    #[test]
+    fn tracked_minima_rarely_need_the_full_rerun() {
+        let pair =
+            WheelRailPair::symmetric(&s1002(), &rail_60e1(), TrackSetup::default()).expect("pair");
+        FULL_RESOLVES.with(|c| c.set(0));
+        let mut n = 0;
+        for k in -40..=40 {
+            for yaw in [0.0, -5e-3, 5e-3, -20e-3, 20e-3] {
+                pair.solve(k as f64 * 0.25e-3, yaw).expect("solve");
+                n += 1;
+            }
+        }
+        let reruns = FULL_RESOLVES.with(|c| c.get());
+        eprintln!("tracked roll iteration: {reruns} of {n} solves rerun on full scans");
+        assert!(reruns * 20 < n, "{reruns} of {n}");
     }
 }
