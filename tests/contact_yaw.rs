@@ -204,3 +204,98 @@ fn table_2d_matches_solver_and_1d_table() {
     assert!(GeometryTable2d::build(&p, y_max, 0.0, yaw_max, dyaw).is_err());
     assert!(GeometryTable2d::build(&p, y_max, dy, f64::NAN, dyaw).is_err());
 }
+
+/// The profile contact table in yaw (issue 10: curving on R ≤ 200 m): its ψ = 0 row is
+/// the 1-D table; every node is the rigid solver's at (y, ψ) (roll, rise, primary contact
+/// point and its lead); it mirrors, (y, ψ) ↔ (−y, −ψ) with left and right exchanged, within
+/// 1e-9 between nodes too; on the flange the lead of the contact point is r·tan δ·ψ within
+/// 5 % (the stationary angle of the yawed wheel circle, θ ≈ tan δ·ψ); ψ is clamped to the
+/// range; between rows Δr follows the solver within 0.01 mm on the tread. Catches an axis
+/// mix-up, a lost lead or a wrong interpolation weight in ψ.
+#[test]
+fn profile_table_in_yaw() {
+    use raildyn::contact::patch_table::ProfileContactTable;
+    let p = pair();
+    let (y_max, dy, yaw_max, dyaw) = (10e-3, 0.1e-3, 10e-3, 2e-3);
+    let one = ProfileContactTable::build(&p, y_max, dy).unwrap();
+    let two = ProfileContactTable::build_yawed(
+        &p,
+        GeometryOptions::default(),
+        y_max,
+        dy,
+        yaw_max,
+        dyaw,
+    )
+    .unwrap();
+    assert_eq!(two.shape(), (201, 11));
+    assert_eq!(two.yaw_range(), (-10e-3, 10e-3));
+    assert_eq!(one.entries(), two.entries(), "ψ = 0 row against the 1-D table");
+    for j in 0..11 {
+        for i in (0..201).step_by(4) {
+            let e = two.entry(i, j);
+            let c = p.solve(e.y, e.yaw).unwrap();
+            assert_eq!((e.roll, e.rise), (c.roll, c.rise), "node ({i}, {j})");
+            for (set, sc) in [(&e.left, &c.left), (&e.right, &c.right)] {
+                let prim = set.primary().unwrap();
+                assert_eq!(prim.s_wheel, sc.primary.s_wheel, "node ({i}, {j})");
+                assert_eq!(prim.lead, sc.primary.lead, "node ({i}, {j})");
+            }
+            let l = two.lookup_yawed(e.y, e.yaw).unwrap();
+            assert_eq!((l.roll, l.rise, l.left, l.right), (e.roll, e.rise, e.left, e.right));
+        }
+    }
+    // mirror symmetry, on and between nodes
+    let mut worst = 0.0_f64;
+    for k in 0..=150 {
+        let y = -9.9e-3 + 19.8e-3 * k as f64 / 150.0;
+        for yaw in [-9e-3, -5e-3, -1.3e-3, 0.0, 2e-3, 7.7e-3] {
+            let a = two.lookup_yawed(y, yaw).unwrap();
+            let b = two.lookup_yawed(-y, -yaw).unwrap();
+            worst = worst.max((a.roll + b.roll).abs()).max((a.rise - b.rise).abs());
+            assert_eq!(a.left.count, b.right.count, "y {y}, ψ {yaw}");
+            for (u, v) in a.left.as_slice().iter().zip(b.right.as_slice()) {
+                for d in [
+                    u.lateral + v.lateral,
+                    u.gap - v.gap,
+                    u.s_wheel - v.s_wheel,
+                    u.lead - v.lead,
+                    u.contact_angle - v.contact_angle,
+                ] {
+                    worst = worst.max(d.abs());
+                }
+            }
+        }
+    }
+    eprintln!("yawed profile table: mirrored difference {worst:.1e}");
+    assert!(worst < 1e-9, "{worst}");
+    // the flange lead: right wheel on its flange at y = −8 mm
+    for j in [2, 4, 6, 8] {
+        let e = two.entry(20, j);
+        let prim = e.right.primary().unwrap();
+        let expect = prim.rolling_radius * prim.contact_angle.tan().abs() * e.yaw.abs();
+        eprintln!(
+            "ψ = {:+.0} mrad, y = {:.1} mm: flange angle {:.1}°, lead {:+.3} mm, r tan δ ψ {:.3} mm",
+            e.yaw * 1e3,
+            e.y * 1e3,
+            prim.contact_angle.to_degrees(),
+            prim.lead * 1e3,
+            expect * 1e3
+        );
+        assert!(prim.contact_angle.abs() > 0.8, "flange contact expected");
+        assert!((prim.lead.abs() / expect - 1.0).abs() < 0.05);
+    }
+    // clamping and interpolation between rows
+    assert_eq!(
+        two.lookup_yawed(3e-3, 0.05).unwrap(),
+        two.lookup_yawed(3e-3, yaw_max).unwrap()
+    );
+    for (y, yaw) in [(1.5e-3, 3e-3), (2.5e-3, -5e-3), (3.2e-3, 7e-3)] {
+        let l = two.lookup_yawed(y, yaw).unwrap();
+        let c = p.solve(y, yaw).unwrap();
+        let dr = |s: &raildyn::contact::patch_table::PatchSet| {
+            s.primary().map(|q| q.rolling_radius).unwrap_or(f64::NAN)
+        };
+        let d = (dr(&l.left) - dr(&l.right)) - c.delta_r();
+        assert!(d.abs() < 1e-5, "y {y}, ψ {yaw}: Δr off by {d}");
+    }
+}

@@ -183,3 +183,54 @@ fn quasi_static_state_of_the_wagon_in_the_curve() {
         );
     }
 }
+
+/// Catches a yawed profile table that breaks the curving run or its balance: the tare wagon
+/// on profile contact (Level III) through R = 200 m tabulates the contact in yaw (±10 mrad,
+/// `yawed_table_range`); its wheelset yaws stay inside that range, the wheelsets' steady
+/// lateral forces sum to M·anc within 3 %, and against the same run on the table in y
+/// only (the contact point under the axle) the mid-arc offsets agree within 0.5 mm and each
+/// wheelset's steady ΣY within 5 % + 0.2 kN (the yaws are a few mrad at most, the lead
+/// of the contact point a few mm on the flange).
+#[test]
+fn yawed_profile_table_in_a_tight_curve() {
+    use raildyn::analysis::curving::yawed_table_range;
+    assert_eq!(yawed_table_range(200.0, 0.9), 0.01);
+    assert_eq!(yawed_table_range(60.0, 0.9), 0.03);
+    assert_eq!(yawed_table_range(400.0, 0.9), 0.0);
+    let track = geometry_file::embedded("curve_r200").unwrap();
+    let mut s = base("tare");
+    s.contact.level = Some("profile".into());
+    s.contact.creep_law = Some("fastsim".into());
+    let yawed = curving_run(&s, track.clone(), "curve_r200", 0.6, 0.9).unwrap();
+    let mut flat = s.clone();
+    flat.contact.table_yaw_range = Some(0.0);
+    let plain = curving_run(&flat, track, "curve_r200", 0.6, 0.9).unwrap();
+    assert_eq!(yawed.contact_table_yaw_range, 0.01);
+    assert_eq!(plain.contact_table_yaw_range, 0.0);
+    let mass = yawed.run.weight_n / 9.80665;
+    let sum: f64 = yawed.wheelsets.iter().map(|w| w.sum_y_mid_n).sum();
+    eprintln!("yawed table: Σ ΣY {sum:.0} N against M·anc {:.0} N", mass * 0.6);
+    assert!((sum.abs() / (mass * 0.6) - 1.0).abs() < 0.03, "{sum}");
+    for (a, b) in yawed.wheelsets.iter().zip(&plain.wheelsets) {
+        eprintln!(
+            "ws{}: yawed table ΣY {:.2} kN, y {:.2} mm, yaw {:.3} (peak {:.3}) mrad; \
+             1-D table ΣY {:.2} kN, y {:.2} mm, yaw {:.3} mrad",
+            a.index,
+            a.sum_y_mid_n / 1e3,
+            a.y_mid_m * 1e3,
+            a.yaw_mid_rad * 1e3,
+            a.yaw_peak_rad * 1e3,
+            b.sum_y_mid_n / 1e3,
+            b.y_mid_m * 1e3,
+            b.yaw_mid_rad * 1e3
+        );
+        assert!(a.yaw_peak_rad.abs() < 0.01, "{}", a.yaw_peak_rad);
+        assert!((a.y_mid_m - b.y_mid_m).abs() < 0.5e-3);
+        assert!(
+            (a.sum_y_mid_n - b.sum_y_mid_n).abs() < 0.05 * b.sum_y_mid_n.abs() + 200.0,
+            "{} vs {}",
+            a.sum_y_mid_n,
+            b.sum_y_mid_n
+        );
+    }
+}

@@ -102,9 +102,28 @@ pub struct CurvingResult {
     pub wheelsets: Vec<WheelsetCurving>,
     /// Why the quasi-static state is missing, when it is.
     pub quasi_static_note: Option<String>,
+    /// Yaw half range of the profile contact table [rad]: 0 for a table in y only (or
+    /// another contact level); see [`yawed_table_range`].
+    pub contact_table_yaw_range: f64,
     /// The run itself (histories, solver counters).
     #[serde(skip)]
     pub run: RunResult,
+}
+
+/// Radius up to which a curving run on profile contact tabulates the contact geometry in
+/// wheelset yaw as well as in y [m] (issue 10: the yaw's contact-point lead matters in
+/// tight curves; above it the 1-D table is kept).
+pub const YAWED_TABLE_RADIUS: f64 = 200.0;
+
+/// Yaw half range of the profile table for a curve of `radius` [m] with bogie half
+/// wheelbase `half_wheelbase` [m]: twice Ψ0 = a/R rounded up to whole mrad, at least 10
+/// and at most 30 mrad, for R ≤ [`YAWED_TABLE_RADIUS`]; 0 (table in y only) above it.
+pub fn yawed_table_range(radius: f64, half_wheelbase: f64) -> f64 {
+    if !(radius > 0.0 && radius <= YAWED_TABLE_RADIUS) {
+        return 0.0;
+    }
+    let mrad = (2e3 * half_wheelbase.abs() / radius).ceil().clamp(10.0, 30.0);
+    mrad * 1e-3
 }
 
 /// Run `base` (vehicle, contact, irregularities; its track and speed replaced) through
@@ -135,6 +154,13 @@ pub fn curving_run(
     }
     let cant_base = track.cant_base;
     let mut s = base.clone();
+    if s.contact.level.as_deref() == Some("profile") && s.contact.table_yaw_range.is_none() {
+        let range = yawed_table_range(radius, half_wheelbase);
+        if range > 0.0 {
+            s.contact.table_yaw_range = Some(range);
+        }
+    }
+    let contact_table_yaw_range = s.contact.table_yaw_range.unwrap_or(0.0);
     s.geometry = track;
     s.track_name = track_name.to_string();
     s.impulse = None;
@@ -216,6 +242,7 @@ pub fn curving_run(
         });
     }
     Ok(CurvingResult {
+        contact_table_yaw_range,
         radius_m: radius,
         speed_m_s: speed,
         anc_m_s2: speed * speed * phi.cos() / radius - g * phi.sin(),

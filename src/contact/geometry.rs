@@ -55,6 +55,10 @@ pub struct WheelContact {
     pub z: f64,
     /// Longitudinal position relative to the wheelset centre [m] (non-zero when yawed).
     pub x: f64,
+    /// Lead of the contact point on the wheel circle: its distance ahead of the circle's
+    /// lowest point along the wheelset's forward axis, r·sin θ [m] (non-zero when yawed;
+    /// ≈ r·tan δ·ψ on a flange of contact angle δ).
+    pub lead: f64,
     /// Rolling radius: distance from the wheelset axis to the contact point [m].
     pub rolling_radius: f64,
     /// Contact angle [rad]: slope of the contact plane, positive when its normal leans
@@ -77,6 +81,7 @@ impl WheelContact {
             y: l(a.y, b.y),
             z: l(a.z, b.z),
             x: l(a.x, b.x),
+            lead: l(a.lead, b.lead),
             rolling_radius: l(a.rolling_radius, b.rolling_radius),
             contact_angle: l(a.contact_angle, b.contact_angle),
             curvatures: Curvatures {
@@ -677,6 +682,28 @@ impl WheelRailPair {
         })
     }
 
+    /// The point of wheel profile coordinate `s` nearest its rail (the lowest point of that
+    /// wheel circle relative to the rail) in the pose (`y`, `roll`, `yaw`) with the wheelset
+    /// centre at absolute height `z_centre` [m], its `gap` the vertical separation there
+    /// (negative: penetration). `None` off the profiles.
+    pub(crate) fn point_at(
+        &self,
+        side: Side,
+        s: f64,
+        y: f64,
+        roll: f64,
+        yaw: f64,
+        z_centre: f64,
+    ) -> Option<WheelContact> {
+        let (gap, _, _) = self.gap_at(side, s, y, roll, yaw)?;
+        let c = Candidate {
+            s,
+            gap,
+            interior: true,
+        };
+        Some(self.contact_point(side, &c, y, roll, yaw, z_centre, gap + z_centre))
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn contact_point(
         &self,
@@ -724,6 +751,7 @@ impl WheelRailPair {
             y: y_t,
             z: z_t,
             x: x_t,
+            lead: r * st,
             rolling_radius: r,
             contact_angle: p.dz.atan(),
             curvatures: Curvatures {

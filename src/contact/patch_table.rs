@@ -26,10 +26,11 @@
 use rayon::prelude::*;
 
 use super::geometry::{
-    Curvatures, GeometryError, GeometryOptions, Side, SideContact, WheelContact, WheelRailPair,
+    GeometryError, GeometryOptions, Side, SideContact, WheelContact, WheelRailPair,
 };
 use super::hertz::HertzShape;
 use super::tangential::Material;
+use crate::error::InputError;
 
 /// Largest number of candidate patches per wheel.
 pub const MAX_PATCHES: usize = 2;
@@ -57,6 +58,9 @@ pub struct PatchPoint {
     pub lateral: f64,
     /// Contact point height in track axes, top of rail = 0, rigid pose [m].
     pub height: f64,
+    /// Lead of the contact point ahead of the wheel circle's lowest point, along the
+    /// wheelset's forward axis [m] ([`WheelContact::lead`]; 0 at yaw 0).
+    pub lead: f64,
     /// Rolling radius [m].
     pub rolling_radius: f64,
     /// Contact angle [rad], sign as [`WheelContact::contact_angle`] (positive: normal leans
@@ -100,11 +104,13 @@ impl PatchSet {
     }
 }
 
-/// Candidate patches of a wheelset at lateral displacement `y` (yaw 0).
+/// Candidate patches of a wheelset at lateral displacement `y` and yaw `yaw`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WheelsetPatches {
     /// Lateral displacement of the wheelset centre [m].
     pub y: f64,
+    /// Yaw angle relative to the track [rad].
+    pub yaw: f64,
     /// Rigid rise of the wheelset centre relative to the centred wheelset [m].
     pub rise: f64,
     /// Rigid roll angle [rad], positive lifting the left wheel.
@@ -131,11 +137,21 @@ pub struct PatchTableDiagnostics {
     pub crowded_intervals: usize,
 }
 
-/// Candidate contact patches tabulated over the lateral displacement y (yaw 0).
+/// Most nodes of a table (y × ψ), about 74 MB.
+pub const MAX_NODES: usize = 200_000;
+
+/// Candidate contact patches tabulated over the lateral displacement y and, optionally,
+/// the yaw angle ψ (rows of constant ψ; one row at ψ = 0 unless built with
+/// [`ProfileContactTable::build_yawed`]).
 #[derive(Debug, Clone)]
 pub struct ProfileContactTable {
     y_start: f64,
     dy: f64,
+    n_y: usize,
+    yaw_start: f64,
+    dyaw: f64,
+    n_yaw: usize,
+    /// Row-major: `entries[i_yaw * n_y + i_y]`.
     entries: Vec<WheelsetPatches>,
     centre_height: f64,
     max_gap: f64,
@@ -167,6 +183,7 @@ fn patch_from(c: &WheelContact, y: f64) -> PatchPoint {
     PatchPoint {
         lateral: c.y - y,
         height: c.z,
+        lead: c.lead,
         rolling_radius: c.rolling_radius,
         contact_angle: c.contact_angle,
         gap: c.gap.max(0.0),
@@ -177,43 +194,24 @@ fn patch_from(c: &WheelContact, y: f64) -> PatchPoint {
     }
 }
 
-/// The point of wheel profile coordinate `s` in the rigid pose (yaw 0) of node `e`, as a
-/// patch with its vertical gap to the rail: the continuation of a patch whose gap minimum
-/// has vanished (see [`ProfileContactTable::build`]). `z_centre` is the absolute height of
-/// the wheelset centre. `None` off the profiles.
-fn point_at(
-    pair: &WheelRailPair,
-    side: Side,
-    s: f64,
+/// A node's rigid pose: lateral displacement, roll and yaw [m, rad] and the absolute height
+/// of the wheelset centre [m].
+#[derive(Debug, Clone, Copy)]
+struct Pose {
     y: f64,
     roll: f64,
+    yaw: f64,
     z_centre: f64,
-) -> Option<PatchPoint> {
-    let sigma = side.sign();
-    let w = pair.wheel(side).eval(s)?;
-    let r = pair.nominal_radius(side) + w.z;
-    let l = sigma * (pair.tape_circle_offset(side) + s);
-    let (sr, cr) = roll.sin_cos();
-    let y_t = y + l * cr + r * sr;
-    let z_t = z_centre + l * sr - r * cr;
-    let p = pair.rail(side).surface.eval(sigma * y_t)?;
-    let wheel_slope = 1.0 + w.dz * w.dz;
-    let (a_sum, b_sum) = Curvatures {
-        wheel_x: 1.0 / (r * wheel_slope.sqrt()),
-        wheel_y: -w.d2z / wheel_slope.powf(1.5),
-        rail_y: -p.d2z / (1.0 + p.dz * p.dz).powf(1.5),
-    }
-    .sums();
+}
+
+/// The point of wheel profile coordinate `s` in the rigid pose of a node, as a patch with
+/// its vertical gap to the rail: the continuation of a patch whose gap minimum has vanished
+/// (see [`ProfileContactTable::build`]). `None` off the profiles.
+fn point_at(pair: &WheelRailPair, side: Side, s: f64, pose: Pose) -> Option<PatchPoint> {
+    let c = pair.point_at(side, s, pose.y, pose.roll, pose.yaw, pose.z_centre)?;
     Some(PatchPoint {
-        lateral: y_t - y,
-        height: z_t,
-        rolling_radius: r,
-        contact_angle: p.dz.atan(),
-        gap: z_t - p.z,
-        a_sum,
-        b_sum,
-        s_wheel: s,
-        hertz_coefficient: hertz_coefficient(a_sum, b_sum),
+        gap: c.gap,
+        ..patch_from(&c, pose.y)
     })
 }
 
@@ -226,7 +224,7 @@ struct Limits {
     min_sep: f64,
 }
 
-/// Continue into `next` (a node with pose (y, roll, absolute centre height)) the patches of
+/// Continue into `next` (a node with pose `node`) the patches of
 /// `prev` (its neighbour) that have no partner there, at their wheel coordinate, while their
 /// gap stays below `max_gap`, a slot is free and they are at least `min_sep` from the
 /// patches of `next`.
@@ -235,7 +233,7 @@ fn carry_ghosts(
     side: Side,
     prev: &PatchSet,
     next: &mut PatchSet,
-    node: (f64, f64, f64),
+    node: Pose,
     lim: Limits,
 ) {
     let m = matching(prev, next, lim.tol);
@@ -251,7 +249,7 @@ fn carry_ghosts(
         {
             continue;
         }
-        let Some(g) = point_at(pair, side, s, node.0, node.1, node.2) else {
+        let Some(g) = point_at(pair, side, s, node) else {
             continue;
         };
         if g.gap > 0.0 && g.gap < lim.max_gap {
@@ -318,6 +316,7 @@ fn lerp_patch(a: &PatchPoint, b: &PatchPoint, t: f64) -> PatchPoint {
     PatchPoint {
         lateral: l(a.lateral, b.lateral),
         height: l(a.height, b.height),
+        lead: l(a.lead, b.lead),
         rolling_radius: l(a.rolling_radius, b.rolling_radius),
         contact_angle: l(a.contact_angle, b.contact_angle),
         gap: l(a.gap, b.gap),
@@ -403,6 +402,35 @@ fn lerp_set(a: &PatchSet, b: &PatchSet, t: f64, max_gap: f64, tol: f64) -> Patch
     set
 }
 
+/// A symmetric axis −max…max: (start, step, points), the step close to `step` and
+/// dividing `max` exactly; one point at 0 when `max` is 0.
+fn symmetric_axis(max: f64, step: f64) -> (f64, f64, usize) {
+    let k = (max / step).round().max(0.0) as usize;
+    if k == 0 {
+        return (0.0, step, 1);
+    }
+    let step = max / k as f64;
+    (-(k as f64) * step, step, 2 * k + 1)
+}
+
+/// Cell index and fraction of `x` (in grid units from the first node) on an axis of `n`
+/// points; a value within 1e-9 of a node is that node, so that a node reproduces its entry
+/// exactly (a fading patch is then at its end value).
+fn cell(x: f64, n: usize) -> (usize, f64) {
+    let last = n.saturating_sub(1);
+    if last == 0 {
+        return (0, 0.0);
+    }
+    let x = if (x - x.round()).abs() < 1e-9 {
+        x.round()
+    } else {
+        x
+    }
+    .clamp(0.0, last as f64);
+    let i = (x as usize).min(last - 1);
+    (i, x - i as f64)
+}
+
 impl ProfileContactTable {
     /// Tabulate `pair` for y in [−y_max, y_max] with step `dy` [m] (in parallel, rayon); the
     /// step is adjusted so that y = 0 is a node.
@@ -425,63 +453,81 @@ impl ProfileContactTable {
         y_max: f64,
         dy: f64,
     ) -> Result<Self, GeometryError> {
+        Self::build_yawed(pair, options, y_max, dy, 0.0, 1.0)
+    }
+
+    /// Tabulate over y in [−y_max, y_max] step `dy` [m] and the yaw angle ψ in
+    /// [−yaw_max, yaw_max] step `dyaw` [rad] (one row per ψ, all nodes solved in parallel;
+    /// both steps adjusted so that 0 is a node; `yaw_max` = 0 gives the 1-D table).
+    /// Refuses non-positive or non-finite steps, negative ranges and grids of more than
+    /// [`MAX_NODES`] nodes. Ghost patches are carried along y within each row.
+    pub fn build_yawed(
+        pair: &WheelRailPair,
+        options: GeometryOptions,
+        y_max: f64,
+        dy: f64,
+        yaw_max: f64,
+        dyaw: f64,
+    ) -> Result<Self, GeometryError> {
+        let bad = |field: &str, why: &str| -> GeometryError {
+            InputError::new("<profile contact table>", field, why).into()
+        };
+        for (field, v) in [("dy", dy), ("dyaw", dyaw)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(field, "step must be positive and finite"));
+            }
+        }
+        for (field, v) in [("y_max", y_max), ("yaw_max", yaw_max)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad(field, "range must be finite and non-negative"));
+            }
+        }
+        let (y_start, dy, n_y) = symmetric_axis(y_max, dy);
+        let (yaw_start, dyaw, n_yaw) = symmetric_axis(yaw_max, dyaw);
+        if n_y.saturating_mul(n_yaw) > MAX_NODES {
+            return Err(bad(
+                "dy",
+                &format!("{n_y} × {n_yaw} nodes exceed the limit of {MAX_NODES}: use larger steps"),
+            ));
+        }
         let pair = pair.clone().with_options(options)?;
         let pair = &pair;
-        let n = (y_max / dy).round() as i64;
-        let dy = if n > 0 { y_max / n as f64 } else { dy };
-        let solved = (-n..=n)
+        // Node values as (integer offset from 0) × step: exactly mirror-symmetric.
+        let node = |i: usize, n: usize, step: f64| (i as f64 - (n / 2) as f64) * step;
+        let solved = (0..n_y * n_yaw)
             .into_par_iter()
-            .map(|k| pair.solve(k as f64 * dy, 0.0))
+            .map(|k| pair.solve(node(k % n_y, n_y, dy), node(k / n_y, n_yaw, dyaw)))
             .collect::<Result<Vec<_>, _>>()?;
-        let centred = &solved[n as usize];
+        let centred = &solved[(n_yaw / 2) * n_y + n_y / 2];
         let centre_height = centred.left.primary.z - centred.left.primary.position[2];
         let entries: Vec<WheelsetPatches> = solved
             .iter()
             .map(|c| WheelsetPatches {
                 y: c.y,
+                yaw: c.yaw,
                 rise: c.rise,
                 roll: c.roll,
                 left: set_from(&c.left, c.y),
                 right: set_from(&c.right, c.y),
             })
             .collect();
-        // Where a gap minimum vanishes (its second derivative, the lateral curvature sum,
-        // goes through zero, e.g. S1002 at y ≈ 0.48 mm with 0.01 mm gap), the wheel region
-        // is still close to the rail: follow that wheel point (fixed s) through the next
-        // nodes, forward and backward in y, until its gap reaches `secondary_max_gap`.
         let tol = MATCH_FRACTION * options.secondary_min_separation;
         let lim = Limits {
             max_gap: options.secondary_max_gap,
             tol,
             min_sep: options.secondary_min_separation,
         };
-        // The two passes run on copies and are merged per node, so that the result does not
-        // depend on the direction (mirror symmetry of a symmetric pair).
-        let pose = |e: &WheelsetPatches| (e.y, e.roll, e.rise + centre_height);
-        let mut fwd = entries.clone();
-        for i in 1..fwd.len() {
-            let (prev, rest) = fwd.split_at_mut(i);
-            let (p, e) = (&prev[i - 1], &mut rest[0]);
-            let node = pose(e);
-            carry_ghosts(pair, Side::Left, &p.left, &mut e.left, node, lim);
-            carry_ghosts(pair, Side::Right, &p.right, &mut e.right, node, lim);
-        }
-        let mut bwd = entries.clone();
-        for i in (0..bwd.len() - 1).rev() {
-            let (head, tail) = bwd.split_at_mut(i + 1);
-            let (e, p) = (&mut head[i], &tail[0]);
-            let node = pose(e);
-            carry_ghosts(pair, Side::Left, &p.left, &mut e.left, node, lim);
-            carry_ghosts(pair, Side::Right, &p.right, &mut e.right, node, lim);
-        }
         let mut entries = entries;
-        for ((e, f), b) in entries.iter_mut().zip(&fwd).zip(&bwd) {
-            e.left = merge_ghosts(&e.left, &f.left, &b.left, lim.min_sep);
-            e.right = merge_ghosts(&e.right, &f.right, &b.right, lim.min_sep);
-        }
+        entries
+            .par_chunks_mut(n_y)
+            .for_each(|row| carry_row_ghosts(pair, row, centre_height, lim));
         let mut table = Self {
-            y_start: -(n as f64) * dy,
+            y_start,
             dy,
+            n_y,
+            yaw_start,
+            dyaw,
+            n_yaw,
             entries,
             centre_height,
             max_gap: options.secondary_max_gap,
@@ -498,9 +544,15 @@ impl ProfileContactTable {
             min_unmatched_gap: f64::INFINITY,
             crowded_intervals: 0,
         };
-        for w in self.entries.windows(2) {
+        let (n_y, n_yaw) = (self.n_y, self.n_yaw);
+        let along_y =
+            (0..n_yaw).flat_map(|j| (0..n_y.saturating_sub(1)).map(move |i| (i, j, i + 1, j)));
+        let along_yaw =
+            (0..n_yaw.saturating_sub(1)).flat_map(|j| (0..n_y).map(move |i| (i, j, i, j + 1)));
+        for (i0, j0, i1, j1) in along_y.chain(along_yaw) {
+            let (e0, e1) = (self.entry(i0, j0), self.entry(i1, j1));
             let mut crowded = false;
-            for (a, b) in [(&w[0].left, &w[1].left), (&w[0].right, &w[1].right)] {
+            for (a, b) in [(&e0.left, &e1.left), (&e0.right, &e1.right)] {
                 let m = matching(a, b, self.match_tolerance);
                 let mut taken = [false; MAX_PATCHES];
                 for (p, partner) in a.as_slice().iter().zip(m) {
@@ -528,20 +580,36 @@ impl ProfileContactTable {
 
     /// Tabulated range of y [m].
     pub fn y_range(&self) -> (f64, f64) {
+        (self.y_start, self.y_start + (self.n_y - 1) as f64 * self.dy)
+    }
+
+    /// Tabulated range of ψ [rad] ((0, 0) for a 1-D table); a lookup clamps ψ to it.
+    pub fn yaw_range(&self) -> (f64, f64) {
         (
-            self.y_start,
-            self.y_start + (self.entries.len() - 1) as f64 * self.dy,
+            self.yaw_start,
+            self.yaw_start + (self.n_yaw - 1) as f64 * self.dyaw,
         )
     }
 
-    /// Grid step [m].
+    /// Grid step in y [m].
     pub fn step(&self) -> f64 {
         self.dy
     }
 
-    /// The tabulated entries (the solved nodes), in increasing y.
+    /// Number of nodes (n_y, n_ψ).
+    pub fn shape(&self) -> (usize, usize) {
+        (self.n_y, self.n_yaw)
+    }
+
+    /// The node at grid indices (i_y, i_ψ).
+    pub fn entry(&self, i_y: usize, i_yaw: usize) -> &WheelsetPatches {
+        &self.entries[i_yaw * self.n_y + i_y]
+    }
+
+    /// The nodes of the ψ = 0 row (the only row of a 1-D table), in increasing y.
     pub fn entries(&self) -> &[WheelsetPatches] {
-        &self.entries
+        let j = self.n_yaw / 2;
+        &self.entries[j * self.n_y..(j + 1) * self.n_y]
     }
 
     /// Continuity figures of the table (see [`PatchTableDiagnostics`]).
@@ -560,41 +628,102 @@ impl ProfileContactTable {
         self.centre_height
     }
 
-    /// Interpolated patches at `y` [m]; `None` outside [`Self::y_range`] (never clamped) or
-    /// for NaN. Allocation-free, O(1).
+    /// Interpolated patches at `y` [m] and ψ = 0; `None` outside [`Self::y_range`] (never
+    /// clamped) or for NaN. Allocation-free, O(1).
     #[inline]
     pub fn lookup(&self, y: f64) -> Option<WheelsetPatches> {
-        let last = self.entries.len() - 1;
+        self.lookup_yawed(y, 0.0)
+    }
+
+    /// Interpolated patches at (`y` [m], `yaw` [rad]): linear in y within each of the two
+    /// neighbouring rows, then linear in ψ between them, patches matched by `s_wheel` at
+    /// each step (see the module docs). ψ is clamped to [`Self::yaw_range`] (a 1-D table
+    /// ignores it); `None` outside the y range or for NaN. Allocation-free, O(1).
+    #[inline]
+    pub fn lookup_yawed(&self, y: f64, yaw: f64) -> Option<WheelsetPatches> {
         let x = (y - self.y_start) / self.dy;
         // Allow the rounding of the end node itself.
-        if !(x >= -1e-9 && x <= last as f64 + 1e-9) {
+        if !(x >= -1e-9 && x <= (self.n_y - 1) as f64 + 1e-9) {
             return None;
         }
-        // A node reproduces its entry exactly (a fading patch is then at its end value).
-        let x = if (x - x.round()).abs() < 1e-9 {
-            x.round()
+        let (i, t) = cell(x, self.n_y);
+        let row = |j: usize| {
+            if self.n_y == 1 {
+                return *self.entry(0, j);
+            }
+            self.lerp_entries(self.entry(i, j), self.entry(i + 1, j), t)
+        };
+        let u = if yaw.is_nan() {
+            0.0
         } else {
-            x
-        }
-        .clamp(0.0, last as f64);
-        if last == 0 {
-            return Some(WheelsetPatches {
-                y,
-                ..self.entries[0]
-            });
-        }
-        let i = (x as usize).min(last - 1);
-        let t = x - i as f64;
-        let (a, b) = (&self.entries[i], &self.entries[i + 1]);
+            (yaw - self.yaw_start) / self.dyaw
+        };
+        let (j, w) = cell(u, self.n_yaw);
+        let lo = row(j);
+        let out = if w == 0.0 || self.n_yaw == 1 {
+            lo
+        } else if w == 1.0 {
+            row(j + 1)
+        } else {
+            self.lerp_entries(&lo, &row(j + 1), w)
+        };
+        Some(WheelsetPatches { y, ..out })
+    }
+
+    /// Entries `a` and `b` interpolated at fraction `t` (patches matched by `s_wheel`).
+    #[inline]
+    fn lerp_entries(&self, a: &WheelsetPatches, b: &WheelsetPatches, t: f64) -> WheelsetPatches {
         let l = |p: f64, q: f64| p + t * (q - p);
         let (g, tol) = (self.max_gap, self.match_tolerance);
-        Some(WheelsetPatches {
-            y,
+        WheelsetPatches {
+            y: l(a.y, b.y),
+            yaw: l(a.yaw, b.yaw),
             rise: l(a.rise, b.rise),
             roll: l(a.roll, b.roll),
             left: lerp_set(&a.left, &b.left, t, g, tol),
             right: lerp_set(&a.right, &b.right, t, g, tol),
-        })
+        }
+    }
+}
+
+/// Carry ghost patches through one row of constant ψ (increasing y): where a gap minimum
+/// vanishes (its second derivative, the lateral curvature sum, goes through zero, e.g.
+/// S1002 at y ≈ 0.48 mm with 0.01 mm gap), the wheel region is still close to the rail:
+/// follow that wheel point (fixed s) through the next nodes, forward and backward in y,
+/// until its gap reaches `secondary_max_gap`. The two passes run on copies and are merged
+/// per node, so that the result does not depend on the direction (mirror symmetry of a
+/// symmetric pair).
+fn carry_row_ghosts(
+    pair: &WheelRailPair,
+    row: &mut [WheelsetPatches],
+    centre_height: f64,
+    lim: Limits,
+) {
+    let pose = |e: &WheelsetPatches| Pose {
+        y: e.y,
+        roll: e.roll,
+        yaw: e.yaw,
+        z_centre: e.rise + centre_height,
+    };
+    let mut fwd = row.to_vec();
+    for i in 1..fwd.len() {
+        let (prev, rest) = fwd.split_at_mut(i);
+        let (p, e) = (&prev[i - 1], &mut rest[0]);
+        let node = pose(e);
+        carry_ghosts(pair, Side::Left, &p.left, &mut e.left, node, lim);
+        carry_ghosts(pair, Side::Right, &p.right, &mut e.right, node, lim);
+    }
+    let mut bwd = row.to_vec();
+    for i in (0..bwd.len().saturating_sub(1)).rev() {
+        let (head, tail) = bwd.split_at_mut(i + 1);
+        let (e, p) = (&mut head[i], &tail[0]);
+        let node = pose(e);
+        carry_ghosts(pair, Side::Left, &p.left, &mut e.left, node, lim);
+        carry_ghosts(pair, Side::Right, &p.right, &mut e.right, node, lim);
+    }
+    for ((e, f), b) in row.iter_mut().zip(&fwd).zip(&bwd) {
+        e.left = merge_ghosts(&e.left, &f.left, &b.left, lim.min_sep);
+        e.right = merge_ghosts(&e.right, &f.right, &b.right, lim.min_sep);
     }
 }
 
@@ -635,30 +764,38 @@ mod tests {
     use crate::contact::track_setup::TrackSetup;
 
     /// The ghost evaluation reproduces the solver's contact points (gap 0 for the primary,
-    /// the reported gap for a secondary) at the solved pose.
+    /// the reported gap for a secondary, the lead) at the solved pose, at yaw 0, 8 and
+    /// −20 mrad.
     #[test]
     fn point_at_reproduces_solved_points() {
         let pair = WheelRailPair::symmetric(&s1002(), &rail_60e1(), TrackSetup::default()).unwrap();
         let table = ProfileContactTable::build(&pair, 8e-3, 0.5e-3).unwrap();
         let h = table.centre_height();
         let mut checked = 0;
-        for k in -16..=16 {
+        for (k, yaw) in (-16..=16).flat_map(|k| [(k, 0.0), (k, 8e-3), (k, -20e-3)]) {
             let y = k as f64 * 0.5e-3;
-            let c = pair.solve(y, 0.0).unwrap();
+            let c = pair.solve(y, yaw).unwrap();
             for (side, sc) in [(Side::Left, &c.left), (Side::Right, &c.right)] {
                 for w in std::iter::once(&sc.primary).chain(sc.secondary.iter()) {
-                    let p = point_at(&pair, side, w.s_wheel, y, c.roll, c.rise + h).unwrap();
+                    let pose = Pose {
+                        y,
+                        roll: c.roll,
+                        yaw,
+                        z_centre: c.rise + h,
+                    };
+                    let p = point_at(&pair, side, w.s_wheel, pose).unwrap();
                     let q = patch_from(w, y);
                     assert!((p.gap - q.gap).abs() < 1e-12, "{p:?} {q:?}");
                     assert!((p.lateral - q.lateral).abs() < 1e-12);
                     assert!((p.height - q.height).abs() < 1e-12);
                     assert!((p.contact_angle - q.contact_angle).abs() < 1e-12);
+                    assert!((p.lead - q.lead).abs() < 1e-12, "{p:?} {q:?}");
                     assert!((p.a_sum - q.a_sum).abs() < 1e-9 && (p.b_sum - q.b_sum).abs() < 1e-9);
                     checked += 1;
                 }
             }
         }
-        assert!(checked >= 66);
+        assert!(checked >= 3 * 66);
     }
 
     /// Conformal (non-positive) curvature sums give a finite positive stiffness, continuous

@@ -302,6 +302,7 @@ impl WheelRail {
         let mut derailed = false;
         let axle = pose.axle();
         let down = pose.down();
+        let forward = down.cross(&axle);
         match &self.geometry {
             Geometry::Conical(g) => {
                 for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
@@ -350,7 +351,7 @@ impl WheelRail {
                 let alignment = 0.5 * (rails[0].lateral + rails[1].lateral);
                 let cross = (rails[0].vertical - rails[1].vertical) / (2.0 * self.half_spacing);
                 let y = pose.centre.y - alignment;
-                match table.0.lookup(y) {
+                match table.0.lookup_yawed(y, pose.yaw) {
                     None => derailed = true,
                     Some(t) => {
                         // heights relative to the nominal axle height r₀ (the vehicle's design: axles at r₀
@@ -368,8 +369,19 @@ impl WheelRail {
                                 ) else {
                                     continue;
                                 };
-                                let arm = pp.lateral;
-                                let point = pose.centre + axle * arm + down * pp.rolling_radius;
+                                // a yawed wheel touches ahead of (or behind) its lowest point
+                                // (the lead r·sin θ, zero from a 1-D table)
+                                let r = pp.rolling_radius;
+                                let lead = pp.lead.clamp(-r, r);
+                                let drop = if lead == 0.0 {
+                                    r
+                                } else {
+                                    (r * r - lead * lead).sqrt()
+                                };
+                                let point = pose.centre
+                                    + axle * pp.lateral
+                                    + down * drop
+                                    + forward * lead;
                                 let patch = Patch {
                                     point,
                                     angle: pp.contact_angle,

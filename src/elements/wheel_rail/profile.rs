@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock};
 
-use crate::contact::geometry::WheelRailPair;
+use crate::contact::geometry::{GeometryOptions, WheelRailPair};
 use crate::contact::patch_table::ProfileContactTable;
 use crate::contact::profile::{Profile, ProfileKind, Smoothing};
 use crate::contact::profile_io::load_profile;
@@ -32,6 +32,10 @@ pub struct ProfileSpec {
     pub y_max: f64,
     /// Table step [m].
     pub step: f64,
+    /// Table half range in yaw [rad] (0: 1-D).
+    pub yaw_max: f64,
+    /// Table yaw step [rad].
+    pub yaw_step: f64,
 }
 
 /// Resolve a profile file named in `file` relative to that file's directory.
@@ -89,7 +93,15 @@ pub fn table(file: &str, spec: &ProfileSpec) -> Result<Arc<ProfileContactTable>,
     };
     let pair = WheelRailPair::symmetric(&wheel, &rail, setup).map_err(|e| e.to_string())?;
     let t = Arc::new(
-        ProfileContactTable::build(&pair, spec.y_max, spec.step).map_err(|e| e.to_string())?,
+        ProfileContactTable::build_yawed(
+            &pair,
+            GeometryOptions::default(),
+            spec.y_max,
+            spec.step,
+            spec.yaw_max,
+            spec.yaw_step,
+        )
+        .map_err(|e| e.to_string())?,
     );
     if let Ok(mut c) = cache.lock() {
         if c.len() >= 16 {

@@ -6,6 +6,7 @@ use super::{
 };
 use crate::contact::fastsim::{FastsimGrid, TractionBound};
 use crate::contact::hertz::HertzShape;
+use crate::contact::patch_table::MAX_NODES;
 use crate::contact::saturation::PolachParams;
 use crate::contact::tangential::{Material, TangentialModel};
 use crate::elements::spec::{BuildCx, ElementSpec, Quantity};
@@ -82,6 +83,11 @@ crate::element_spec!(
         table_range: f64,
         /// Step of the profile table [m] (default 5e-5).
         table_step: f64,
+        /// Half range of the profile table in wheelset yaw [rad] (default 0: a 1-D table in
+        /// y at yaw 0; beyond the range the yaw is clamped).
+        table_yaw_range: f64,
+        /// Yaw step of the profile table [rad] (default 1e-3).
+        table_yaw_step: f64,
         /// Spin inertia for the gyroscopic couple [kg·m²] (default 0; runs fill it from the body).
         spin_inertia: f64,
     }
@@ -205,6 +211,8 @@ impl ElementSpec for WheelRailSpec {
                     radius: r0,
                     y_max: cx.or("table_range", p.table_range, 0.015, Quantity::Clearance),
                     step: cx.or("table_step", p.table_step, 5e-5, Quantity::Clearance),
+                    yaw_max: cx.or("table_yaw_range", p.table_yaw_range, 0.0, Quantity::Angle),
+                    yaw_step: cx.or("table_yaw_step", p.table_yaw_step, 1e-3, Quantity::Angle),
                 };
                 if !(0.002..=0.05).contains(&spec.y_max) {
                     cx.err(
@@ -217,6 +225,32 @@ impl ElementSpec for WheelRailSpec {
                     cx.err(
                         "table_step",
                         format!("must be in 1e-5 … 1e-3 m, got {}", spec.step),
+                    );
+                    return None;
+                }
+                if !(0.0..=0.05).contains(&spec.yaw_max) {
+                    cx.err(
+                        "table_yaw_range",
+                        format!("must be in 0 … 0.05 rad, got {}", spec.yaw_max),
+                    );
+                    return None;
+                }
+                if !(1e-4..=1e-2).contains(&spec.yaw_step) {
+                    cx.err(
+                        "table_yaw_step",
+                        format!("must be in 1e-4 … 1e-2 rad, got {}", spec.yaw_step),
+                    );
+                    return None;
+                }
+                let nodes = (2.0 * (spec.y_max / spec.step).round() + 1.0)
+                    * (2.0 * (spec.yaw_max / spec.yaw_step).round() + 1.0);
+                if nodes > MAX_NODES as f64 {
+                    cx.err(
+                        "table_step",
+                        format!(
+                            "the profile table would have {nodes} nodes (y × yaw), more than \
+                             {MAX_NODES}: use larger table_step or table_yaw_step"
+                        ),
                     );
                     return None;
                 }
