@@ -247,3 +247,29 @@ magnitude = { type = "step", start = 0.0, value = 1e300 }
     );
     assert!(e.contains("actuator[0].displacement"), "{e}");
 }
+
+/// Catches a profile table in yaw that input can make unbounded or meaningless: a yaw
+/// range beyond 0.05 rad, a yaw step outside 1e-4 … 1e-2 rad and a grid of more than
+/// 200 000 nodes are refused with the field named, before any table is built.
+#[test]
+fn profile_table_yaw_fields_are_bounded() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/running/profile_wheelset.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let name = path.display().to_string();
+    let anchor = "level = \"profile\"\n";
+    assert!(text.contains(anchor));
+    for (extra, needle) in [
+        ("table_yaw_range = 0.2\n", "table_yaw_range"),
+        ("table_yaw_range = -0.01\n", "table_yaw_range"),
+        ("table_yaw_range = 0.01\ntable_yaw_step = 0.0\n", "table_yaw_step"),
+        (
+            "table_yaw_range = 0.05\ntable_yaw_step = 1e-4\ntable_step = 1e-5\n",
+            "nodes",
+        ),
+    ] {
+        let t = text.replacen(anchor, &format!("{anchor}{extra}"), 1);
+        let e = model::parse(&t, &name).map(|_| ()).unwrap_err().to_string();
+        assert!(e.contains(needle), "`{extra}`: {e}");
+    }
+}
