@@ -218,18 +218,16 @@ fn profile_table_in_yaw() {
     let p = pair();
     let (y_max, dy, yaw_max, dyaw) = (10e-3, 0.1e-3, 10e-3, 2e-3);
     let one = ProfileContactTable::build(&p, y_max, dy).unwrap();
-    let two = ProfileContactTable::build_yawed(
-        &p,
-        GeometryOptions::default(),
-        y_max,
-        dy,
-        yaw_max,
-        dyaw,
-    )
-    .unwrap();
+    let two =
+        ProfileContactTable::build_yawed(&p, GeometryOptions::default(), y_max, dy, yaw_max, dyaw)
+            .unwrap();
     assert_eq!(two.shape(), (201, 11));
     assert_eq!(two.yaw_range(), (-10e-3, 10e-3));
-    assert_eq!(one.entries(), two.entries(), "ψ = 0 row against the 1-D table");
+    assert_eq!(
+        one.entries(),
+        two.entries(),
+        "ψ = 0 row against the 1-D table"
+    );
     for j in 0..11 {
         for i in (0..201).step_by(4) {
             let e = two.entry(i, j);
@@ -241,7 +239,10 @@ fn profile_table_in_yaw() {
                 assert_eq!(prim.lead, sc.primary.lead, "node ({i}, {j})");
             }
             let l = two.lookup_yawed(e.y, e.yaw).unwrap();
-            assert_eq!((l.roll, l.rise, l.left, l.right), (e.roll, e.rise, e.left, e.right));
+            assert_eq!(
+                (l.roll, l.rise, l.left, l.right),
+                (e.roll, e.rise, e.left, e.right)
+            );
         }
     }
     // mirror symmetry, on and between nodes
@@ -251,7 +252,9 @@ fn profile_table_in_yaw() {
         for yaw in [-9e-3, -5e-3, -1.3e-3, 0.0, 2e-3, 7.7e-3] {
             let a = two.lookup_yawed(y, yaw).unwrap();
             let b = two.lookup_yawed(-y, -yaw).unwrap();
-            worst = worst.max((a.roll + b.roll).abs()).max((a.rise - b.rise).abs());
+            worst = worst
+                .max((a.roll + b.roll).abs())
+                .max((a.rise - b.rise).abs());
             assert_eq!(a.left.count, b.right.count, "y {y}, ψ {yaw}");
             for (u, v) in a.left.as_slice().iter().zip(b.right.as_slice()) {
                 for d in [

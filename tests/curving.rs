@@ -209,7 +209,10 @@ fn yawed_profile_table_in_a_tight_curve() {
     assert_eq!(plain.contact_table_yaw_range, 0.0);
     let mass = yawed.run.weight_n / 9.80665;
     let sum: f64 = yawed.wheelsets.iter().map(|w| w.sum_y_mid_n).sum();
-    eprintln!("yawed table: Σ ΣY {sum:.0} N against M·anc {:.0} N", mass * 0.6);
+    eprintln!(
+        "yawed table: Σ ΣY {sum:.0} N against M·anc {:.0} N",
+        mass * 0.6
+    );
     assert!((sum.abs() / (mass * 0.6) - 1.0).abs() < 0.03, "{sum}");
     for (a, b) in yawed.wheelsets.iter().zip(&plain.wheelsets) {
         eprintln!(

@@ -262,7 +262,10 @@ fn profile_table_yaw_fields_are_bounded() {
     for (extra, needle) in [
         ("table_yaw_range = 0.2\n", "table_yaw_range"),
         ("table_yaw_range = -0.01\n", "table_yaw_range"),
-        ("table_yaw_range = 0.01\ntable_yaw_step = 0.0\n", "table_yaw_step"),
+        (
+            "table_yaw_range = 0.01\ntable_yaw_step = 0.0\n",
+            "table_yaw_step",
+        ),
         (
             "table_yaw_range = 0.05\ntable_yaw_step = 1e-4\ntable_step = 1e-5\n",
             "nodes",

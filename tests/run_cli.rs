@@ -349,7 +349,9 @@ fn eigen_reports_modes_and_a_critical_speed() {
 }
 
 /// Catches a curving command that ignores its flags: one radius and load give one run
-/// with the asked anc; an unknown radius is an input error naming `--radius`.
+/// with the asked anc and the JSON fields of issue 10 §5 (the wheels' mid-arc Y summing to
+/// the wheelset's ΣY, Ψ0 = a/R, the binding Prud'homme limit); an unknown radius is an
+/// input error naming `--radius`.
 #[test]
 fn curving_runs_one_curve_and_rejects_unknown_radii() {
     let j = json_ok(&["curving", "--load", "tare", "--radius", "1000", "--json"]);
@@ -357,6 +359,21 @@ fn curving_runs_one_curve_and_rejects_unknown_radii() {
     assert_eq!(runs.len(), 1);
     assert!((runs[0]["anc_m_s2"].as_f64().unwrap() - 0.6).abs() < 1e-9);
     assert!((runs[0]["radius_m"].as_f64().unwrap() - 1000.0).abs() < 1e-6);
+    // the issue's JSON fields; the two wheels' mid-arc Y sum to the wheelset's ΣY
+    assert!(runs[0]["contact"].is_string());
+    let limit = runs[0]["prudhomme_limit_n"].as_f64().unwrap();
+    for w in runs[0]["wheelsets"].as_array().unwrap() {
+        let f = |k: &str| w[k].as_f64().unwrap_or_else(|| panic!("{k}: {w}"));
+        for k in ["sum_y_max_n", "yaw_steady_rad", "yaw_peak_rad"] {
+            assert!(f(k).is_finite(), "{k}");
+        }
+        assert!((f("psi0_rad") - 0.9 / 1000.0).abs() < 1e-12);
+        assert!(w["y_over_q_max"]["left"].as_f64().unwrap().is_finite());
+        assert!(w["y_over_q_max"]["right"].as_f64().unwrap().is_finite());
+        let sum = f("y_left_n") + f("y_right_n");
+        assert!((sum - f("sum_y_mid_n")).abs() < 1e-6 * f("sum_y_mid_n").abs() + 1e-6);
+        assert!(f("prudhomme_n") >= limit);
+    }
     let bad = raildyn()
         .args(["curving", "--radius", "300"])
         .output()
@@ -392,7 +409,7 @@ fn curving_on_irregular_track_writes_histories() {
     let b = json_ok(&irregular);
     let perfect = json_ok(&["curving", "--load", "laden", "--radius", "400", "--json"]);
     let peak = |j: &serde_json::Value| {
-        j["runs"][0]["wheelsets"][0]["max_sum_y_n"]
+        j["runs"][0]["wheelsets"][0]["sum_y_max_n"]
             .as_f64()
             .unwrap()
     };

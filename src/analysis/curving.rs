@@ -44,6 +44,15 @@ pub struct WheelCurving {
     pub q_mid_n: f64,
 }
 
+/// A value per wheel of a wheelset.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LeftRight {
+    /// Left wheel (+y side; wheel "i2").
+    pub left: f64,
+    /// Right wheel (wheel "i1").
+    pub right: f64,
+}
+
 /// Curving figures of one wheelset.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WheelsetCurving {
@@ -51,16 +60,26 @@ pub struct WheelsetCurving {
     pub index: u32,
     /// Static axle load P [N].
     pub axle_load_n: f64,
+    /// Largest Y/Q of each wheel (Y toward its field side, [`WheelCurving::max_y_over_q`]).
+    pub y_over_q_max: LeftRight,
     /// Largest |ΣY| [N].
+    #[serde(rename = "sum_y_max_n")]
     pub max_sum_y_n: f64,
     /// Largest 2 m sliding mean of |ΣY| [N].
     pub max_sum_y_2m_n: f64,
     /// Prud'homme limit 0.85·(10 kN + P/3) [N].
     pub prudhomme_n: f64,
-    /// Yaw relative to the track in the middle of the circular part [rad].
+    /// Yaw relative to the track in the middle of the circular part (20 m mean) [rad].
+    #[serde(rename = "yaw_steady_rad")]
     pub yaw_mid_rad: f64,
     /// Largest |yaw| over the run [rad].
     pub yaw_peak_rad: f64,
+    /// Ψ0 = a/R, the yaw of a wheelset held rigidly in its bogie [rad].
+    pub psi0_rad: f64,
+    /// Y of the left wheel at mid-arc (20 m mean, +y) [N].
+    pub y_left_n: f64,
+    /// Y of the right wheel at mid-arc (20 m mean, +y) [N].
+    pub y_right_n: f64,
     /// Lateral displacement relative to the track in the middle of the circle [m].
     pub y_mid_m: f64,
     /// ΣY at the middle of the circular part (20 m mean), positive toward +y [N].
@@ -102,6 +121,10 @@ pub struct CurvingResult {
     pub wheelsets: Vec<WheelsetCurving>,
     /// Why the quasi-static state is missing, when it is.
     pub quasi_static_note: Option<String>,
+    /// Contact level of the run (`linear`, `conicity`, `profile`; empty: the vehicle's own).
+    pub contact: String,
+    /// The smallest Prud'homme limit of the wheelsets (the binding one) [N].
+    pub prudhomme_limit_n: f64,
     /// Yaw half range of the profile contact table [rad]: 0 for a table in y only (or
     /// another contact level); see [`yawed_table_range`].
     pub contact_table_yaw_range: f64,
@@ -122,7 +145,9 @@ pub fn yawed_table_range(radius: f64, half_wheelbase: f64) -> f64 {
     if !(radius > 0.0 && radius <= YAWED_TABLE_RADIUS) {
         return 0.0;
     }
-    let mrad = (2e3 * half_wheelbase.abs() / radius).ceil().clamp(10.0, 30.0);
+    let mrad = (2e3 * half_wheelbase.abs() / radius)
+        .ceil()
+        .clamp(10.0, 30.0);
     mrad * 1e-3
 }
 
@@ -228,9 +253,18 @@ pub fn curving_run(
         let yaw = col(hs, &format!("yaw{i}_rad")).unwrap_or_default();
         let yl = col(hs, &format!("y{i}_m")).unwrap_or_default();
         let p = p0[k] * scale;
+        // this wheelset's two wheels, pushed just above: right ("i1"), then left ("i2")
+        let (right, left) = (&wheels[wheels.len() - 2], &wheels[wheels.len() - 1]);
         wheelsets.push(WheelsetCurving {
             index: i,
             axle_load_n: p,
+            y_over_q_max: LeftRight {
+                left: left.max_y_over_q,
+                right: right.max_y_over_q,
+            },
+            psi0_rad: half_wheelbase / radius,
+            y_left_n: left.y_mid_n,
+            y_right_n: right.y_mid_n,
             max_sum_y_n: sum_y.iter().copied().fold(0.0, f64::max),
             max_sum_y_2m_n: sliding_mean_max(&s_col, &sum_y, 2.0),
             prudhomme_n: prudhomme_limit(p, 0.85),
@@ -242,6 +276,11 @@ pub fn curving_run(
         });
     }
     Ok(CurvingResult {
+        contact: s.contact.level.clone().unwrap_or_default(),
+        prudhomme_limit_n: wheelsets
+            .iter()
+            .map(|w| w.prudhomme_n)
+            .fold(f64::INFINITY, f64::min),
         contact_table_yaw_range,
         radius_m: radius,
         speed_m_s: speed,

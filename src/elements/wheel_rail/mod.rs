@@ -378,10 +378,8 @@ impl WheelRail {
                                 } else {
                                     (r * r - lead * lead).sqrt()
                                 };
-                                let point = pose.centre
-                                    + axle * pp.lateral
-                                    + down * drop
-                                    + forward * lead;
+                                let point =
+                                    pose.centre + axle * pp.lateral + down * drop + forward * lead;
                                 let patch = Patch {
                                     point,
                                     angle: pp.contact_angle,
