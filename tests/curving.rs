@@ -78,7 +78,8 @@ fn sliding_mean_of_a_ramp() {
 
 /// Catches the study's curving tables losing a case or a trend the seed reports: every
 /// run completes, tare worse than laden at 60 m, Y/Q rising as the radius falls, ΣY below
-/// the Prud'homme limit (docs/curving.md §3).
+/// the Prud'homme limit (docs/curving.md §3); the report's three curving charts carry a
+/// line for each run of their level.
 #[test]
 fn study_tables_keep_the_seed_trends() {
     use raildyn::analysis::curving_study::{run_all, tables};
@@ -104,6 +105,31 @@ fn study_tables_keep_the_seed_trends() {
     for (_, res) in &out {
         for w in &res.as_ref().unwrap().wheelsets {
             assert!(w.max_sum_y_n < w.prudhomme_n, "{w:?}");
+        }
+    }
+    // the report's charts: one line per run of their level
+    let figures = raildyn::report::running::curving_figures(&out).unwrap();
+    assert_eq!(figures.len(), 3);
+    for (a, caption) in &figures {
+        let svg = String::from_utf8_lossy(&a.content);
+        let level_iii = caption.starts_with("Level III");
+        let labels: &[&str] = if level_iii {
+            &[
+                "laden, R = 200 m",
+                "laden, R = 400 m",
+                "laden, R = 1000 m",
+                "tare, R = 200 m",
+            ]
+        } else {
+            &[
+                "tare, R = 200 m",
+                "tare, R = 100 m",
+                "tare, R = 60 m",
+                "laden, R = 60 m",
+            ]
+        };
+        for l in labels {
+            assert!(svg.contains(l), "{}: no line `{l}`", a.name);
         }
     }
 }

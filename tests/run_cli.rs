@@ -140,6 +140,7 @@ fn centred_wagon_stays_centred() {
         "friction.csv",
         "car_body.csv",
         "wheelset_lateral_displacement.svg",
+        "wheelset_yaw.svg",
         "track-shifting_force.svg",
         "derailment_quotient.svg",
     ] {
@@ -424,7 +425,13 @@ fn curving_on_irregular_track_writes_histories() {
     let (header, rows) = csv(&run_dir.join("wheelsets.csv"));
     assert!(header.iter().any(|h| h.starts_with("sum_y1")), "{header:?}");
     assert!(rows.len() > 100);
-    assert!(run_dir.join("track-shifting_force.svg").exists());
+    for chart in [
+        "track-shifting_force.svg",
+        "wheelset_yaw.svg",
+        "derailment_quotient.svg",
+    ] {
+        assert!(run_dir.join(chart).exists(), "{chart}");
+    }
     let bad = raildyn()
         .args(["curving", "--radius", "400", "--cant", "250"])
         .output()

@@ -247,6 +247,13 @@ pub fn artifacts(r: &RunResult) -> Result<Vec<Artifact>> {
             1e3,
         )?,
         chart(
+            "wheelset yaw",
+            "ψ [mrad]",
+            "wheelsets",
+            &|n| between(n, "yaw", "_rad").map(|i| format!("wheelset {i}")),
+            1e3,
+        )?,
+        chart(
             "track-shifting force",
             "ΣY [kN]",
             "wheelsets",

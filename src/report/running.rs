@@ -180,7 +180,7 @@ pub fn curving_section() -> Result<Section> {
         title: "Curving (seed §4.3, Tables 4.8–4.11)".into(),
         ..Default::default()
     };
-    sec.paragraph("Non-canted curves entered through a clothoid, V = √(0.6 m/s²·R), quantities at the middle of the circular part (20 m means) and over the run. Level I = equivalent conicity 0.2 with Polach's creep and a 5 mm flange stop; Level III = S1002 on UIC60 1:40 with FASTSIM. The mapping and every deviation: docs/curving.md.");
+    sec.paragraph("Non-canted curves entered through a clothoid, V = √(0.6 m/s²·R), quantities at the middle of the circular part (20 m means) and over the run. Level I = equivalent conicity 0.2 with Polach's creep and a 5 mm flange stop; Level III = S1002 on UIC60 1:40 with FASTSIM. The mapping and every deviation: docs/curving.md. On R ≤ 200 m Level III tabulates the contact in wheelset yaw as well (±2Ψ0, at least 10 mrad).");
     let base =
         |load: &str| scenario::embedded(&format!("y25_{load}_straight")).map_err(|e| e.to_string());
     let out = curving_study::run_all(&base, 0.9, &|| {});
@@ -199,6 +199,9 @@ pub fn curving_section() -> Result<Section> {
         ]);
     }
     sec.table(&t);
+    for (artifact, caption) in curving_figures(&out)? {
+        sec.figure(artifact, &caption);
+    }
     for (run, res) in &out {
         if let Err(e) = res {
             sec.paragraph(&format!(
@@ -208,4 +211,87 @@ pub fn curving_section() -> Result<Section> {
         }
     }
     Ok(sec)
+}
+
+/// The curving charts of the report from the study's runs: wheelset 1's yaw and ΣY against
+/// distance on Level III (Tables 4.10, 4.11), the leading outer wheel's Y/Q on Level I
+/// (Table 4.8), one line per run; with their captions.
+pub fn curving_figures(out: &[curving_study::Outcome]) -> Result<Vec<(Artifact, String)>> {
+    let mut figures = Vec::new();
+    use curving_study::Level;
+    let charts: [(&str, &str, Level, &str, &str, f64, &str); 3] = [
+        (
+            "curving_yaw_level3.svg",
+            "Level III: wheelset 1 yaw against distance (Table 4.10)",
+            Level::III,
+            "wheelsets",
+            "yaw1_rad",
+            1e3,
+            "yaw ψ₁ [mrad]",
+        ),
+        (
+            "curving_sum_y_level3.svg",
+            "Level III: wheelset 1 track-shifting force against distance (Table 4.11)",
+            Level::III,
+            "wheelsets",
+            "sum_y1_n",
+            1e-3,
+            "ΣY₁ [kN]",
+        ),
+        (
+            "curving_y_over_q_level1.svg",
+            "Level I: Y/Q of the leading outer wheel against distance (Table 4.8)",
+            Level::I,
+            "wheels",
+            "",
+            1.0,
+            "Y/Q [-]",
+        ),
+    ];
+    for (file, title, level, group, column, scale, y_label) in charts {
+        let mut chart = Chart::new(title, "distance s [m]", y_label);
+        for (run, res) in out {
+            let Ok(c) = res else { continue };
+            if run.level != level {
+                continue;
+            }
+            let Some(h) = c.run.history(group) else {
+                continue;
+            };
+            // Y/Q: the wheel of wheelset 1 with the largest maximum (the outer one)
+            let column = if column.is_empty() {
+                c.wheels
+                    .iter()
+                    .filter(|w| w.name.starts_with('1'))
+                    .max_by(|a, b| a.max_y_over_q.total_cmp(&b.max_y_over_q))
+                    .map(|w| format!("y_over_q{}", w.name))
+                    .unwrap_or_default()
+            } else {
+                column.to_string()
+            };
+            let Some(k) = h.index(&column) else { continue };
+            let outward = if column.starts_with("y_over_q") {
+                // Y toward the field side: −Y for the right wheel ("i1")
+                if column.ends_with('1') {
+                    -1.0
+                } else {
+                    1.0
+                }
+            } else {
+                1.0
+            };
+            let pts = h
+                .column(1)
+                .into_iter()
+                .zip(h.column(k))
+                .map(|(x, v)| (x, outward * scale * v))
+                .collect();
+            chart = chart.with(Series::line(
+                format!("{}, R = {} m", run.load, run.radius_m),
+                pts,
+            ));
+        }
+        figures.push((Artifact::text(file, chart.to_svg()?), title.to_string()));
+    }
+    Ok(figures)
 }
