@@ -107,6 +107,40 @@ fn study_tables_keep_the_seed_trends() {
             assert!(w.max_sum_y_n < w.prudhomme_n, "{w:?}");
         }
     }
+    // flange contact: Level I at R = 60 m runs the leading outer wheel on its flange stop
+    // (docs/curving.md §3), from the transition on (the curve starts after 50 m of
+    // straight), with its contact about b = 0.75 m from the centre line; a wheel without
+    // flange force has no flange position
+    let tare60 = out
+        .iter()
+        .find(|(r, _)| r.load == "tare" && r.radius_m == 60.0)
+        .and_then(|(_, r)| r.as_ref().ok())
+        .unwrap();
+    let lead = tare60
+        .wheels
+        .iter()
+        .filter(|w| w.name.starts_with('1'))
+        .max_by(|a, b| a.max_flange_n.total_cmp(&b.max_flange_n))
+        .unwrap();
+    assert!(lead.max_flange_n > 0.0, "{lead:?}");
+    assert!(
+        lead.flange_contact_s_m.is_some_and(|s| s > 45.0),
+        "{lead:?}"
+    );
+    assert!(
+        lead.flange_contact_y_m
+            .is_some_and(|y| (y.abs() - 0.75).abs() < 0.05),
+        "{lead:?}"
+    );
+    for (_, res) in &out {
+        for w in &res.as_ref().unwrap().wheels {
+            assert_eq!(
+                w.max_flange_n > 0.0,
+                w.flange_contact_s_m.is_some(),
+                "{w:?}"
+            );
+        }
+    }
     // the report's charts: one line per run of their level
     let figures = raildyn::report::running::curving_figures(&out).unwrap();
     assert_eq!(figures.len(), 3);

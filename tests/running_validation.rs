@@ -273,7 +273,8 @@ fn rigid_bogie_has_its_kinematic_wavelength() {
 /// Catches a profile level that crawls through contact jumps or loses load: a wheelset
 /// on springs with S1002/UIC60 contact, released at 6 mm, oscillates across the tread and
 /// flange-root jumps; the run completes in a bounded number of steps and the wheel loads
-/// always sum to the axle load.
+/// always sum to the axle load; a flange force (patches steeper than 30°) appears off the
+/// tread and never within 3 mm of the centre.
 #[test]
 fn profile_contact_crosses_the_jumps() {
     let speed = 20.0;
@@ -304,6 +305,7 @@ fn profile_contact_crosses_the_jumps() {
         run.outcome
     );
     let (mut two_point, mut ymax, mut ymin) = (0usize, f64::MIN, f64::MAX);
+    let mut flanged = 0usize;
     for (t, s) in run.trajectory.t.iter().zip(&run.trajectory.y) {
         sys.rhs_into(*t, s, &mut ws, &mut dy);
         let n = sys.signal_by_name(&ws, e, "patches_left").unwrap()
@@ -311,7 +313,22 @@ fn profile_contact_crosses_the_jumps() {
         two_point += usize::from(n > 2.5);
         ymax = ymax.max(s[1]);
         ymin = ymin.min(s[1]);
+        // flange contact (patches steeper than 30°) only off the tread
+        let flange = sys.signal_by_name(&ws, e, "flange_left").unwrap()
+            + sys.signal_by_name(&ws, e, "flange_right").unwrap();
+        if s[1].abs() < 3e-3 {
+            assert_eq!(
+                flange,
+                0.0,
+                "flange force on the tread at y = {} mm",
+                s[1] * 1e3
+            );
+        }
+        if flange > 0.0 {
+            flanged += 1;
+        }
     }
+    assert!(flanged > 0, "no flange contact across the flange-root jump");
     eprintln!(
         "profile run: {} steps, {} Jacobians, y in [{:.2}, {:.2}] mm, {two_point} samples with two patches on a wheel",
         run.info.steps, run.info.jacobian_setups, ymin * 1e3, ymax * 1e3

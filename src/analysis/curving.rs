@@ -35,8 +35,15 @@ pub struct WheelCurving {
     pub max_q_n: f64,
     /// Largest outward Y [N].
     pub max_y_n: f64,
-    /// Largest flange force [N].
+    /// Largest flange force [N] (conicity level: the flange stop; profile level: the normal
+    /// load of the patches steeper than 30°).
     pub max_flange_n: f64,
+    /// Distance s where flange contact first occurs [m] (`None`: no flange contact).
+    pub flange_contact_s_m: Option<f64>,
+    /// Lateral position of the wheel's contact (load-weighted over its patches, relative
+    /// to the track centre line, +y left) at the largest flange force [m] (`None`: no
+    /// flange contact).
+    pub flange_contact_y_m: Option<f64>,
     /// Y at the middle of the circular part (20 m mean), positive toward the track's
     /// left (+y) [N].
     pub y_mid_n: f64,
@@ -231,6 +238,14 @@ pub fn curving_run(
             let q = col(hw, &format!("q{i}{j}_n")).unwrap_or_default();
             let y = col(hw, &format!("y{i}{j}_n")).unwrap_or_default();
             let fl = col(hw, &format!("flange{i}{j}_n")).unwrap_or_default();
+            let cy = col(hw, &format!("contact_y{i}{j}_m")).unwrap_or_default();
+            let first = fl.iter().position(|f| *f > 0.0);
+            let peak = fl
+                .iter()
+                .enumerate()
+                .filter(|(_, f)| **f > 0.0)
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .map(|(k, _)| k);
             let y_out: Vec<f64> = y.iter().map(|v| sign * v).collect();
             let ratio: Vec<f64> = y_out
                 .iter()
@@ -244,6 +259,8 @@ pub fn curving_run(
                 max_q_n: q.iter().copied().fold(0.0, f64::max),
                 max_y_n: y_out.iter().copied().fold(f64::NEG_INFINITY, f64::max),
                 max_flange_n: fl.iter().copied().fold(0.0, f64::max),
+                flange_contact_s_m: first.and_then(|k| s_col.get(k).copied()),
+                flange_contact_y_m: peak.and_then(|k| cy.get(k).copied()),
                 y_mid_n: tail_mean(&s_col, &y, STEADY_WINDOW),
                 q_mid_n: tail_mean(&s_col, &q, STEADY_WINDOW),
             });

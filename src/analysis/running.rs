@@ -429,7 +429,7 @@ pub enum RunError {
     Equilibrium(SolveError),
 }
 
-fn wheel_signals(rs: &RunningSystem, ws: &Workspace, w: &RunWheelset) -> [f64; 11] {
+fn wheel_signals(rs: &RunningSystem, ws: &Workspace, w: &RunWheelset) -> [f64; 13] {
     let sys = &rs.system;
     let g = |n: &str| sys.signal_by_name(ws, w.element, n).unwrap_or(f64::NAN);
     [
@@ -444,6 +444,8 @@ fn wheel_signals(rs: &RunningSystem, ws: &Workspace, w: &RunWheelset) -> [f64; 1
         g("flange_right"),
         g("flange_left"),
         g("roll"),
+        g("contact_y_right"),
+        g("contact_y_left"),
     ]
 }
 
@@ -670,6 +672,7 @@ fn histories(
                 format!("y{i}{j}_n"),
                 format!("y_over_q{i}{j}"),
                 format!("flange{i}{j}_n"),
+                format!("contact_y{i}{j}_m"),
             ]);
         }
     }
@@ -702,8 +705,8 @@ fn histories(
             let v = wheel_signals(rs, &ws, w);
             r_ws.extend([v[0], v[1], v[10], v[2]]);
             let ratio = |y: f64, q: f64| if q > 0.0 { y / q } else { 0.0 };
-            r_w.extend([v[3], v[4], ratio(v[4], v[3]), v[8]]);
-            r_w.extend([v[5], v[6], ratio(v[6], v[5]), v[9]]);
+            r_w.extend([v[3], v[4], ratio(v[4], v[3]), v[8], v[11]]);
+            r_w.extend([v[5], v[6], ratio(v[6], v[5]), v[9], v[12]]);
         }
         h_ws.rows.push(r_ws);
         h_w.rows.push(r_w);

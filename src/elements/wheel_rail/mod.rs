@@ -177,6 +177,11 @@ pub const SIGNALS: &[&str] = &[
     "derailed",
 ];
 
+/// Contact angle above which a profile patch counts as flange contact [rad] (30°: the
+/// S1002 tread stays below 10° on UIC60 1:40, its flange root is at 50–60°, its flange at
+/// 70°).
+pub const FLANGE_CONTACT_ANGLE: f64 = 0.5236;
+
 /// One contact patch prepared for the force computation.
 #[derive(Debug, Clone, Copy)]
 struct Patch {
@@ -387,7 +392,13 @@ impl WheelRail {
                                     shape,
                                     hertz_coefficient: Some(pp.hertz_coefficient),
                                 };
+                                let before = out[k].normal;
                                 self.patch_loads(pose, sign, &patch, &rate, &mut out[k]);
+                                // a patch on the flange (or its root): its normal load is the
+                                // wheel's flange force
+                                if pp.contact_angle.abs() > FLANGE_CONTACT_ANGLE {
+                                    out[k].flange += out[k].normal - before;
+                                }
                             }
                         }
                     }
