@@ -180,7 +180,7 @@ pub const SIGNALS: &[&str] = &[
 /// Contact angle above which a profile patch counts as flange contact [rad] (30°: the
 /// S1002 tread stays below 10° on UIC60 1:40, its flange root is at 50–60°, its flange at
 /// 70°).
-pub const FLANGE_CONTACT_ANGLE: f64 = 0.5236;
+pub const FLANGE_CONTACT_ANGLE: f64 = std::f64::consts::FRAC_PI_6;
 
 /// One contact patch prepared for the force computation.
 #[derive(Debug, Clone, Copy)]
