@@ -67,6 +67,17 @@ fn r400_tare_and_laden() {
     }
 }
 
+/// Catches a wrong Nadal formula: (tan γ − μ)/(1 + μ tan γ) is tan γ without friction and
+/// 1.20 at 70° with μ = 0.36 (the figure behind EN 14363's limits), and falls with μ.
+#[test]
+fn nadal_limit_of_known_cases() {
+    use raildyn::analysis::curving::nadal_limit;
+    let g = 70f64.to_radians();
+    assert!((nadal_limit(g, 0.0) - g.tan()).abs() < 1e-12);
+    assert!((nadal_limit(g, 0.36) - 1.2003).abs() < 1e-4);
+    assert!(nadal_limit(g, 0.3) > nadal_limit(g, 0.4));
+}
+
 /// Catches a wrong window: the 2 m sliding mean of a ramp is its value at the window centre.
 #[test]
 fn sliding_mean_of_a_ramp() {

@@ -362,6 +362,16 @@ fn curving_runs_one_curve_and_rejects_unknown_radii() {
     assert!((runs[0]["radius_m"].as_f64().unwrap() - 1000.0).abs() < 1e-6);
     // the JSON fields; the two wheels' mid-arc Y sum to the wheelset's ΣY
     assert!(runs[0]["contact"].is_string());
+    // Nadal's limit at the S1002 flange angle (its 70° flank) and the run's μ = 0.3
+    let gamma = runs[0]["flange_angle_rad"].as_f64().unwrap();
+    assert!(
+        (gamma.to_degrees() - 70.0).abs() < 0.5,
+        "{}",
+        gamma.to_degrees()
+    );
+    let mu = runs[0]["friction"].as_f64().unwrap();
+    let nadal = runs[0]["nadal_limit"].as_f64().unwrap();
+    assert!((nadal - (gamma.tan() - mu) / (1.0 + mu * gamma.tan())).abs() < 1e-12);
     let limit = runs[0]["prudhomme_limit_n"].as_f64().unwrap();
     for w in runs[0]["wheelsets"].as_array().unwrap() {
         let f = |k: &str| w[k].as_f64().unwrap_or_else(|| panic!("{k}: {w}"));

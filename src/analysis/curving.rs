@@ -130,6 +130,13 @@ pub struct CurvingResult {
     pub quasi_static_note: Option<String>,
     /// Contact level of the run (`linear`, `conicity`, `profile`; empty: the vehicle's own).
     pub contact: String,
+    /// Flange angle: the largest contact angle of the contact's wheel on its rail
+    /// ([`flange_angle`]) [rad].
+    pub flange_angle_rad: Option<f64>,
+    /// Wheel–rail friction coefficient of the run's contact [-].
+    pub friction: Option<f64>,
+    /// Nadal's limit of Y/Q at that flange angle and friction ([`nadal_limit`]).
+    pub nadal_limit: Option<f64>,
     /// The smallest Prud'homme limit of the wheelsets (the binding one) [N].
     pub prudhomme_limit_n: f64,
     /// Yaw half range of the profile contact table [rad]: 0 for a table in y only (or
@@ -138,6 +145,59 @@ pub struct CurvingResult {
     /// The run itself (histories, solver counters).
     #[serde(skip)]
     pub run: RunResult,
+}
+
+/// Nadal's limit of Y/Q against flange climbing, (tan γ − μ)/(1 + μ·tan γ), for flange
+/// angle γ [rad] and friction μ (Nadal 1896; EN 14363 takes its 2 m mean Y/Q limit 0.8
+/// from it with γ = 70° and a safety margin).
+pub fn nadal_limit(flange_angle: f64, mu: f64) -> f64 {
+    let t = flange_angle.tan();
+    (t - mu) / (1.0 + mu * t)
+}
+
+/// Flange angle of the contact's wheel on its rail: the largest contact angle of the rigid
+/// contact over y = 0…15 mm toward one flange (0.25 mm steps, refined to 0.01 mm) [rad] (the wheel and rail
+/// profiles, rail inclination and gauge of `c`, S1002 on UIC60 1:40 and 1435 mm by default;
+/// 70° for S1002, the straight flank). `None` when the pair cannot be built.
+pub fn flange_angle(c: &crate::elements::wheel_rail::WheelRailType, file: &str) -> Option<f64> {
+    use crate::contact::geometry::WheelRailPair;
+    use crate::contact::profile::ProfileKind;
+    use crate::contact::track_setup::{RailInclination, TrackSetup};
+    use crate::elements::wheel_rail::profile::profile;
+    let wheel = profile(
+        file,
+        c.wheel_profile.as_deref().unwrap_or("S1002"),
+        ProfileKind::Wheel,
+    )
+    .ok()?;
+    let rail = profile(
+        file,
+        c.rail_profile.as_deref().unwrap_or("UIC60"),
+        ProfileKind::Rail,
+    )
+    .ok()?;
+    let setup = TrackSetup {
+        gauge: c.gauge.unwrap_or(1.435),
+        inclination: RailInclination::parse(c.rail_inclination.as_deref().unwrap_or("1:40"))
+            .ok()?,
+        flange_back_distance: c.flange_back_distance.unwrap_or(1.360),
+        ..TrackSetup::default()
+    };
+    let pair = WheelRailPair::symmetric(&wheel, &rail, setup).ok()?;
+    let angle = |y: f64| {
+        pair.solve(y, 0.0)
+            .ok()
+            .map(|w| w.left.primary.contact_angle.abs())
+    };
+    // coarse, then 0.01 mm about the steepest node: the straight flank is touched over a
+    // few tenths of a millimetre only (S1002/UIC60: 6.27…6.39 mm)
+    let (y_best, _) = (0..=60)
+        .map(|k| k as f64 * 0.25e-3)
+        .map_while(|y| angle(y).map(|a| (y, a)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    (-50..=50)
+        .filter_map(|k| angle(y_best + k as f64 * 0.01e-3))
+        .reduce(f64::max)
 }
 
 /// Radius up to which a curving run on profile contact tabulates the contact geometry in
@@ -292,8 +352,15 @@ pub fn curving_run(
             quasi_static: quasi.iter().find(|(j, _)| *j == i).map(|(_, q)| *q),
         });
     }
+    let flange_angle_rad = flange_angle(&s.contact, &s.source);
+    let friction = s.contact.friction;
     Ok(CurvingResult {
         contact: s.contact.level.clone().unwrap_or_default(),
+        flange_angle_rad,
+        friction,
+        nadal_limit: flange_angle_rad
+            .zip(friction)
+            .map(|(g, mu)| nadal_limit(g, mu)),
         prudhomme_limit_n: wheelsets
             .iter()
             .map(|w| w.prudhomme_n)

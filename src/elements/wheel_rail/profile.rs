@@ -50,7 +50,9 @@ pub fn resolve(file: &str, name: &str) -> PathBuf {
     }
 }
 
-fn profile(file: &str, name: &str, kind: ProfileKind) -> Result<Profile, String> {
+/// The profile named `name` (built-in `S1002`, `UIC60`/`60E1`, or a file relative to
+/// `file`'s directory); the error says why it could not be read.
+pub fn profile(file: &str, name: &str, kind: ProfileKind) -> Result<Profile, String> {
     let builtin = match kind {
         ProfileKind::Wheel => name.eq_ignore_ascii_case("s1002").then(s1002),
         ProfileKind::Rail => (name.eq_ignore_ascii_case("uic60")
