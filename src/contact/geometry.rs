@@ -322,14 +322,6 @@ impl WheelRailPair {
     fn solve_absolute(&self, y: f64, yaw: f64) -> Result<WheelsetContact, GeometryError> {
         let y_mm = y * 1e3;
         let no_contact = |side: Side| GeometryError::NoContact { side, y_mm };
-        let at_zero = [Side::Left, Side::Right]
-            .map(|side| self.minima_within(side, y, 0.0, yaw, TRACK_MARGIN, false));
-        let ((l, gap_l), (r, gap_r)) =
-            match at_zero.map(|m| m.map(|m| (m.seeds(TRACK_MARGIN), m.best.gap))) {
-                [Some(l), Some(r)] => (l, r),
-                [None, _] => return Err(no_contact(Side::Left)),
-                _ => return Err(no_contact(Side::Right)),
-            };
         let final_minima = |roll: f64| {
             Ok::<_, GeometryError>((
                 self.minima(Side::Left, y, roll, yaw, true)
@@ -342,6 +334,14 @@ impl WheelRailPair {
             let (l, r) = final_minima(0.0)?;
             (0.0, l, r)
         } else {
+            let at_zero = [Side::Left, Side::Right]
+                .map(|side| self.minima_within(side, y, 0.0, yaw, TRACK_MARGIN, false));
+            let ((l, gap_l), (r, gap_r)) =
+                match at_zero.map(|m| m.map(|m| (m.seeds(TRACK_MARGIN), m.best.gap))) {
+                    [Some(l), Some(r)] => (l, r),
+                    [None, _] => return Err(no_contact(Side::Left)),
+                    _ => return Err(no_contact(Side::Right)),
+                };
             // The left gap grows with roll about as fast as the right one shrinks, each at
             // the lateral distance of its contact point from the centre (≈ 0.75 m).
             let guess =

@@ -8,49 +8,8 @@
 
 use rayon::prelude::*;
 
+use super::axis::Axis;
 use super::geometry::{GeometryError, SideContact, WheelRailPair, WheelsetContact};
-use crate::error::InputError;
-
-/// A uniform axis: `n` points from `start` with step `step`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Axis {
-    start: f64,
-    step: f64,
-    n: usize,
-}
-
-impl Axis {
-    /// Symmetric axis −max…max with a step close to `step` that divides `max` exactly.
-    fn symmetric(max: f64, step: f64) -> Self {
-        let k = (max / step).round().max(0.0) as usize;
-        let step = if k > 0 { max / k as f64 } else { step };
-        Self {
-            start: -(k as f64) * step,
-            step,
-            n: 2 * k + 1,
-        }
-    }
-
-    fn value(&self, i: usize) -> f64 {
-        self.start + i as f64 * self.step
-    }
-
-    fn end(&self) -> f64 {
-        self.value(self.n - 1)
-    }
-
-    /// Cell index and fraction of `v`, clamped to the axis.
-    #[inline]
-    fn locate(&self, v: f64) -> (usize, f64) {
-        if self.n < 2 {
-            return (0, 0.0);
-        }
-        let last = self.n - 1;
-        let x = ((v - self.start) / self.step).clamp(0.0, last as f64);
-        let i = (x as usize).min(last - 1);
-        (i, x - i as f64)
-    }
-}
 
 /// Contact geometry tabulated over lateral displacement y and yaw angle ψ.
 #[derive(Debug, Clone)]
@@ -72,25 +31,13 @@ impl GeometryTable2d {
         yaw_max: f64,
         dyaw: f64,
     ) -> Result<Self, GeometryError> {
-        for (field, v) in [("dy", dy), ("dyaw", dyaw)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(
-                    InputError::new("<geometry table>", field, "step must be positive").into(),
-                );
-            }
-        }
-        for (field, v) in [("y_max", y_max), ("yaw_max", yaw_max)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(InputError::new(
-                    "<geometry table>",
-                    field,
-                    "range must be finite and non-negative",
-                )
-                .into());
-            }
-        }
-        let y = Axis::symmetric(y_max, dy);
-        let yaw = Axis::symmetric(yaw_max, dyaw);
+        let [y, yaw] = Axis::checked_pair(
+            "<geometry table>",
+            [
+                ("y_max", y_max, "dy", dy),
+                ("yaw_max", yaw_max, "dyaw", dyaw),
+            ],
+        )?;
         let entries = (0..y.n * yaw.n)
             .into_par_iter()
             .map(|k| pair.solve(y.value(k % y.n), yaw.value(k / y.n)))

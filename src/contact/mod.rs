@@ -9,6 +9,7 @@
 // Units are written in brackets ([m], [N], [rad]); they are not intra-doc links.
 #![allow(rustdoc::broken_intra_doc_links)]
 
+mod axis;
 pub mod carter;
 pub mod conicity;
 pub mod creepage;

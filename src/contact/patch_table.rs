@@ -25,6 +25,7 @@
 
 use rayon::prelude::*;
 
+use super::axis::Axis;
 use super::geometry::{
     GeometryError, GeometryOptions, Side, SideContact, WheelContact, WheelRailPair,
 };
@@ -145,12 +146,8 @@ pub const MAX_NODES: usize = 200_000;
 /// [`ProfileContactTable::build_yawed`]).
 #[derive(Debug, Clone)]
 pub struct ProfileContactTable {
-    y_start: f64,
-    dy: f64,
-    n_y: usize,
-    yaw_start: f64,
-    dyaw: f64,
-    n_yaw: usize,
+    y: Axis,
+    yaw: Axis,
     /// Row-major: `entries[i_yaw * n_y + i_y]`.
     entries: Vec<WheelsetPatches>,
     centre_height: f64,
@@ -402,35 +399,6 @@ fn lerp_set(a: &PatchSet, b: &PatchSet, t: f64, max_gap: f64, tol: f64) -> Patch
     set
 }
 
-/// A symmetric axis −max…max: (start, step, points), the step close to `step` and
-/// dividing `max` exactly; one point at 0 when `max` is 0.
-fn symmetric_axis(max: f64, step: f64) -> (f64, f64, usize) {
-    let k = (max / step).round().max(0.0) as usize;
-    if k == 0 {
-        return (0.0, step, 1);
-    }
-    let step = max / k as f64;
-    (-(k as f64) * step, step, 2 * k + 1)
-}
-
-/// Cell index and fraction of `x` (in grid units from the first node) on an axis of `n`
-/// points; a value within 1e-9 of a node is that node, so that a node reproduces its entry
-/// exactly (a fading patch is then at its end value).
-fn cell(x: f64, n: usize) -> (usize, f64) {
-    let last = n.saturating_sub(1);
-    if last == 0 {
-        return (0, 0.0);
-    }
-    let x = if (x - x.round()).abs() < 1e-9 {
-        x.round()
-    } else {
-        x
-    }
-    .clamp(0.0, last as f64);
-    let i = (x as usize).min(last - 1);
-    (i, x - i as f64)
-}
-
 impl ProfileContactTable {
     /// Tabulate `pair` for y in [−y_max, y_max] with step `dy` [m] (in parallel, rayon); the
     /// step is adjusted so that y = 0 is a node.
@@ -469,34 +437,28 @@ impl ProfileContactTable {
         yaw_max: f64,
         dyaw: f64,
     ) -> Result<Self, GeometryError> {
-        let bad = |field: &str, why: &str| -> GeometryError {
-            InputError::new("<profile contact table>", field, why).into()
-        };
-        for (field, v) in [("dy", dy), ("dyaw", dyaw)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(bad(field, "step must be positive and finite"));
-            }
-        }
-        for (field, v) in [("y_max", y_max), ("yaw_max", yaw_max)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(bad(field, "range must be finite and non-negative"));
-            }
-        }
-        let (y_start, dy, n_y) = symmetric_axis(y_max, dy);
-        let (yaw_start, dyaw, n_yaw) = symmetric_axis(yaw_max, dyaw);
+        let source = "<profile contact table>";
+        let [y_axis, yaw_axis] = Axis::checked_pair(
+            source,
+            [
+                ("y_max", y_max, "dy", dy),
+                ("yaw_max", yaw_max, "dyaw", dyaw),
+            ],
+        )?;
+        let (n_y, n_yaw) = (y_axis.n, yaw_axis.n);
         if n_y.saturating_mul(n_yaw) > MAX_NODES {
-            return Err(bad(
+            return Err(InputError::new(
+                source,
                 "dy",
-                &format!("{n_y} × {n_yaw} nodes exceed the limit of {MAX_NODES}: use larger steps"),
-            ));
+                format!("{n_y} × {n_yaw} nodes exceed the limit of {MAX_NODES}: use larger steps"),
+            )
+            .into());
         }
         let pair = pair.clone().with_options(options)?;
         let pair = &pair;
-        // Node values as (integer offset from 0) × step: exactly mirror-symmetric.
-        let node = |i: usize, n: usize, step: f64| (i as f64 - (n / 2) as f64) * step;
         let solved = (0..n_y * n_yaw)
             .into_par_iter()
-            .map(|k| pair.solve(node(k % n_y, n_y, dy), node(k / n_y, n_yaw, dyaw)))
+            .map(|k| pair.solve(y_axis.value(k % n_y), yaw_axis.value(k / n_y)))
             .collect::<Result<Vec<_>, _>>()?;
         let centred = &solved[(n_yaw / 2) * n_y + n_y / 2];
         let centre_height = centred.left.primary.z - centred.left.primary.position[2];
@@ -522,12 +484,8 @@ impl ProfileContactTable {
             .par_chunks_mut(n_y)
             .for_each(|row| carry_row_ghosts(pair, row, centre_height, lim));
         let mut table = Self {
-            y_start,
-            dy,
-            n_y,
-            yaw_start,
-            dyaw,
-            n_yaw,
+            y: y_axis,
+            yaw: yaw_axis,
             entries,
             centre_height,
             max_gap: options.secondary_max_gap,
@@ -544,7 +502,7 @@ impl ProfileContactTable {
             min_unmatched_gap: f64::INFINITY,
             crowded_intervals: 0,
         };
-        let (n_y, n_yaw) = (self.n_y, self.n_yaw);
+        let (n_y, n_yaw) = (self.y.n, self.yaw.n);
         let along_y =
             (0..n_yaw).flat_map(|j| (0..n_y.saturating_sub(1)).map(move |i| (i, j, i + 1, j)));
         let along_yaw =
@@ -580,36 +538,33 @@ impl ProfileContactTable {
 
     /// Tabulated range of y [m].
     pub fn y_range(&self) -> (f64, f64) {
-        (self.y_start, self.y_start + (self.n_y - 1) as f64 * self.dy)
+        (self.y.start, self.y.end())
     }
 
     /// Tabulated range of ψ [rad] ((0, 0) for a 1-D table); a lookup clamps ψ to it.
     pub fn yaw_range(&self) -> (f64, f64) {
-        (
-            self.yaw_start,
-            self.yaw_start + (self.n_yaw - 1) as f64 * self.dyaw,
-        )
+        (self.yaw.start, self.yaw.end())
     }
 
     /// Grid step in y [m].
     pub fn step(&self) -> f64 {
-        self.dy
+        self.y.step
     }
 
     /// Number of nodes (n_y, n_ψ).
     pub fn shape(&self) -> (usize, usize) {
-        (self.n_y, self.n_yaw)
+        (self.y.n, self.yaw.n)
     }
 
     /// The node at grid indices (i_y, i_ψ).
     pub fn entry(&self, i_y: usize, i_yaw: usize) -> &WheelsetPatches {
-        &self.entries[i_yaw * self.n_y + i_y]
+        &self.entries[i_yaw * self.y.n + i_y]
     }
 
     /// The nodes of the ψ = 0 row (the only row of a 1-D table), in increasing y.
     pub fn entries(&self) -> &[WheelsetPatches] {
-        let j = self.n_yaw / 2;
-        &self.entries[j * self.n_y..(j + 1) * self.n_y]
+        let (j, n) = (self.yaw.n / 2, self.y.n);
+        &self.entries[j * n..(j + 1) * n]
     }
 
     /// Continuity figures of the table (see [`PatchTableDiagnostics`]).
@@ -641,14 +596,14 @@ impl ProfileContactTable {
     /// ignores it); `None` outside the y range or for NaN. Allocation-free, O(1).
     #[inline]
     pub fn lookup_yawed(&self, y: f64, yaw: f64) -> Option<WheelsetPatches> {
-        let x = (y - self.y_start) / self.dy;
+        let x = self.y.grid(y);
         // Allow the rounding of the end node itself.
-        if !(x >= -1e-9 && x <= (self.n_y - 1) as f64 + 1e-9) {
+        if !(x >= -1e-9 && x <= (self.y.n - 1) as f64 + 1e-9) {
             return None;
         }
-        let (i, t) = cell(x, self.n_y);
+        let (i, t) = self.y.cell(x);
         let row = |j: usize| {
-            if self.n_y == 1 {
+            if self.y.n == 1 {
                 return *self.entry(0, j);
             }
             self.lerp_entries(self.entry(i, j), self.entry(i + 1, j), t)
@@ -656,11 +611,11 @@ impl ProfileContactTable {
         let u = if yaw.is_nan() {
             0.0
         } else {
-            (yaw - self.yaw_start) / self.dyaw
+            self.yaw.grid(yaw)
         };
-        let (j, w) = cell(u, self.n_yaw);
+        let (j, w) = self.yaw.cell(u);
         let lo = row(j);
-        let out = if w == 0.0 || self.n_yaw == 1 {
+        let out = if w == 0.0 || self.yaw.n == 1 {
             lo
         } else if w == 1.0 {
             row(j + 1)

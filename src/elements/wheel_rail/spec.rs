@@ -214,33 +214,22 @@ impl ElementSpec for WheelRailSpec {
                     yaw_max: cx.or("table_yaw_range", p.table_yaw_range, 0.0, Quantity::Angle),
                     yaw_step: cx.or("table_yaw_step", p.table_yaw_step, 1e-3, Quantity::Angle),
                 };
-                if !(0.002..=0.05).contains(&spec.y_max) {
-                    cx.err(
-                        "table_range",
-                        format!("must be in 0.002 … 0.05 m, got {}", spec.y_max),
-                    );
-                    return None;
-                }
-                if !(1e-5..=1e-3).contains(&spec.step) {
-                    cx.err(
-                        "table_step",
-                        format!("must be in 1e-5 … 1e-3 m, got {}", spec.step),
-                    );
-                    return None;
-                }
-                if !(0.0..=0.05).contains(&spec.yaw_max) {
-                    cx.err(
-                        "table_yaw_range",
-                        format!("must be in 0 … 0.05 rad, got {}", spec.yaw_max),
-                    );
-                    return None;
-                }
-                if !(1e-4..=1e-2).contains(&spec.yaw_step) {
-                    cx.err(
+                for (field, v, lo, hi, range) in [
+                    ("table_range", spec.y_max, 0.002, 0.05, "0.002 … 0.05 m"),
+                    ("table_step", spec.step, 1e-5, 1e-3, "1e-5 … 1e-3 m"),
+                    ("table_yaw_range", spec.yaw_max, 0.0, 0.05, "0 … 0.05 rad"),
+                    (
                         "table_yaw_step",
-                        format!("must be in 1e-4 … 1e-2 rad, got {}", spec.yaw_step),
-                    );
-                    return None;
+                        spec.yaw_step,
+                        1e-4,
+                        1e-2,
+                        "1e-4 … 1e-2 rad",
+                    ),
+                ] {
+                    if !(lo..=hi).contains(&v) {
+                        cx.err(field, format!("must be in {range}, got {v}"));
+                        return None;
+                    }
                 }
                 let nodes = (2.0 * (spec.y_max / spec.step).round() + 1.0)
                     * (2.0 * (spec.yaw_max / spec.yaw_step).round() + 1.0);
