@@ -307,7 +307,6 @@ impl WheelRail {
         let mut derailed = false;
         let axle = pose.axle();
         let down = pose.down();
-        let forward = down.cross(&axle);
         match &self.geometry {
             Geometry::Conical(g) => {
                 for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
@@ -356,6 +355,7 @@ impl WheelRail {
                 let alignment = 0.5 * (rails[0].lateral + rails[1].lateral);
                 let cross = (rails[0].vertical - rails[1].vertical) / (2.0 * self.half_spacing);
                 let y = pose.centre.y - alignment;
+                let forward = down.cross(&axle);
                 match table.0.lookup_yawed(y, pose.yaw) {
                     None => derailed = true,
                     Some(t) => {
