@@ -1,11 +1,13 @@
-//! A 2 s vertical free-response run of each axle-box model (tare), integrator included,
-//! with the old dense finite-difference Jacobian (`/dense_fd`) and the structural sparse
-//! one with a dense (`/structural`), sparse (`/structural_sparse_lu`) or blocked
-//! (`/structural_blocked_lu`, the default) LU, in one run.
+//! A 2 s vertical free-response run of each axle-box model (tare), integrator included, in
+//! one run: BDF with the old dense finite-difference Jacobian (`/dense_fd`, the code issue 7
+//! measured), BDF with the structural Jacobian and a dense (`/structural`), sparse
+//! (`/structural_sparse_lu`) or blocked (`/structural_blocked_lu`) LU, and the default of
+//! the axle-box analysis, ESDIRK34 with the structural Jacobian and the blocked LU
+//! (`/esdirk34_blocked_lu`).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use raildyn::analysis::axlebox::{case_spec, AxleboxSettings};
-use raildyn::solver::{integrate, JacobianScheme, LinearSolver, OdeSettings};
+use raildyn::solver::{integrate, JacobianScheme, LinearSolver, Method, OdeSettings};
 
 fn bench_runs(c: &mut Criterion) {
     let mut g = c.benchmark_group("axlebox_2s_vertical_run");
@@ -16,25 +18,40 @@ fn bench_runs(c: &mut Criterion) {
         let sys = raildyn::model::validate::assemble(&spec, name).unwrap();
         let y0 = sys.initial_state();
         let settings = AxleboxSettings::default();
-        for (variant, jacobian, linear_solver) in [
-            ("dense_fd", JacobianScheme::DenseFd, LinearSolver::Dense),
+        for (variant, method, jacobian, linear_solver) in [
+            (
+                "dense_fd",
+                Method::Bdf,
+                JacobianScheme::DenseFd,
+                LinearSolver::Dense,
+            ),
             (
                 "structural",
+                Method::Bdf,
                 JacobianScheme::Structural,
                 LinearSolver::Dense,
             ),
             (
                 "structural_sparse_lu",
+                Method::Bdf,
                 JacobianScheme::Structural,
                 LinearSolver::Sparse,
             ),
             (
                 "structural_blocked_lu",
+                Method::Bdf,
+                JacobianScheme::Structural,
+                LinearSolver::Blocked,
+            ),
+            (
+                "esdirk34_blocked_lu",
+                Method::Esdirk34,
                 JacobianScheme::Structural,
                 LinearSolver::Blocked,
             ),
         ] {
             let ode = OdeSettings {
+                method,
                 jacobian,
                 linear_solver,
                 ..settings.ode.clone()

@@ -6,7 +6,7 @@ use raildyn::elements::Element;
 use raildyn::model::{embedded_study, validate};
 use raildyn::report::axlebox::AxleboxComparison;
 use raildyn::seed::{MODELS_AGREEMENT_TOL, TABLE_3_1_ADAMS, TABLE_3_1_MATLAB, TABLE_3_1_TOL};
-use raildyn::solver::{integrate, OdeSettings};
+use raildyn::solver::{integrate, Method, OdeSettings};
 use raildyn::system::Workspace;
 
 fn response(model: &str, case: &str) -> AxleboxResponse {
@@ -169,6 +169,29 @@ fn figures_converge_with_tolerance() {
     assert!(rel(base.vertical.mean_m, fine.vertical.mean_m) < 5e-3);
     assert!(rel(base.vertical.freq_hz, fine.vertical.freq_hz) < 5e-3);
     assert!(rel(base.lateral.max_m, fine.lateral.max_m) < 5e-3);
+}
+
+/// Catches a default integrator (ESDIRK34) whose figures depend on the method: the
+/// detailed model's vertical and lateral figures under BDF agree within 0.1 %.
+#[test]
+fn detailed_figures_do_not_depend_on_the_method() {
+    let m = embedded_study("axlebox_detailed").unwrap();
+    let base = AxleboxSettings::default();
+    assert_eq!(base.ode.method, Method::Esdirk34);
+    let a = run(&m, "tare", &base, &mut |_, _| {}).unwrap();
+    let mut bdf = AxleboxSettings::default();
+    bdf.ode.method = Method::Bdf;
+    let b = run(&m, "tare", &bdf, &mut |_, _| {}).unwrap();
+    assert!(a.completed() && b.completed());
+    for (x, y, what) in [
+        (a.vertical.max_m, b.vertical.max_m, "vertical max"),
+        (a.vertical.mean_m, b.vertical.mean_m, "vertical mean"),
+        (a.vertical.freq_hz, b.vertical.freq_hz, "vertical frequency"),
+        (a.lateral.max_m, b.lateral.max_m, "lateral max"),
+        (a.lateral.freq_hz, b.lateral.freq_hz, "lateral frequency"),
+    ] {
+        assert!(rel(x, y) < 1e-3, "{what}: ESDIRK34 {x} vs BDF {y}");
+    }
 }
 
 /// Catches the study's Table 3.1/3.2 figures missing from the displacement charts, or

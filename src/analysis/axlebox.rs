@@ -17,7 +17,9 @@ use crate::model::schema::{AppliedForceSpec, AxleboxRole, ModelFile};
 use crate::model::{validate, Model};
 use crate::motion::TimeFunction;
 use crate::seed::{LateralFigures, VerticalFigures};
-use crate::solver::{integrate, solve_static, OdeSettings, Outcome, SolveInfo, StaticSettings};
+use crate::solver::{
+    integrate, solve_static, Method, OdeSettings, Outcome, SolveInfo, StaticSettings,
+};
 use crate::system::{System, Workspace};
 
 /// Settings of the axle-box tests.
@@ -33,6 +35,7 @@ impl Default for AxleboxSettings {
     fn default() -> Self {
         Self {
             ode: OdeSettings {
+                method: Method::Esdirk34,
                 rtol: 1e-6,
                 atol_position: 1e-9,
                 atol_velocity: 1e-6,

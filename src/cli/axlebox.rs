@@ -35,6 +35,10 @@ pub struct Args {
     /// Relative tolerance of the integrator.
     #[arg(long, default_value_t = 1e-6)]
     pub rtol: f64,
+    /// Integration method (ESDIRK34 by default: the friction's stick–slip transitions
+    /// make BDF reject a fifth of its steps, docs/multibody.md).
+    #[arg(long, value_enum, default_value = "esdirk34")]
+    pub method: super::MethodArg,
 }
 
 /// Most output samples one axle-box test may record (each test keeps a few values per
@@ -143,6 +147,7 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
     let models = load_models(&args.models)?;
     let mut settings = AxleboxSettings::default();
     settings.ode.rtol = args.rtol;
+    settings.ode.method = args.method.into();
     check_history_size(&models, &settings)?;
     let responses = run_case(&models, &args.load, &settings)?;
     let cmp = AxleboxComparison {

@@ -100,6 +100,28 @@ fn is_broken_pipe(err: &anyhow::Error) -> bool {
     })
 }
 
+/// Integration method flag (`--method`), the names of a scenario's `[solver] method`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
+pub enum MethodArg {
+    /// Variable-order BDF (NDF).
+    Bdf,
+    /// Four-stage third-order L-stable ESDIRK.
+    Esdirk34,
+    /// TR-BDF2, second order.
+    TrBdf2,
+}
+
+impl From<MethodArg> for crate::solver::Method {
+    fn from(m: MethodArg) -> Self {
+        match m {
+            MethodArg::Bdf => Self::Bdf,
+            MethodArg::Esdirk34 => Self::Esdirk34,
+            MethodArg::TrBdf2 => Self::TrBdf2,
+        }
+    }
+}
+
 /// A flag value for an error message: plain for ordinary magnitudes, exponent form for
 /// very large or small ones (never hundreds of digits).
 pub(crate) fn fmt_num(v: f64) -> String {
