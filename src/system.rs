@@ -241,6 +241,7 @@ impl SystemBuilder {
             .collect();
         Ok(System {
             name: self.name,
+            active: (0..self.bodies.len()).collect(),
             bodies: self.bodies,
             inv_inertia,
             markers: self.markers,
@@ -298,6 +299,9 @@ pub struct System {
     /// The run on track: when set, bodies are described relative to the vehicle's
     /// moving track frame (`docs/track.md` §4) and ground markers are fixed in it.
     pub track: Option<Arc<TrackRun>>,
+    /// Bodies whose kinematics and state rates an evaluation computes: all of them, except
+    /// in the Jacobian's element subsets ([`System::restricted`]).
+    active: Vec<usize>,
 }
 
 const _: () = {
@@ -326,6 +330,10 @@ pub struct Workspace {
     pub first_fault: Option<(ElementId, f64)>,
     /// The vehicle's track frame at the last evaluation (runs on track only).
     pub frame: Option<TrackFrameState>,
+    /// Which track run and time `frame` was computed for (the Jacobian's probes all
+    /// evaluate at one time: the frame is computed once for them).
+    /// The run is held so that its identity cannot be reused by another.
+    frame_key: Option<(Arc<TrackRun>, u64)>,
 }
 
 impl Workspace {
@@ -344,6 +352,7 @@ impl Workspace {
             fault: None,
             first_fault: None,
             frame: None,
+            frame_key: None,
         }
     }
 }
@@ -445,7 +454,7 @@ impl System {
     }
 
     fn update_kinematics(&self, t: f64, y: &[f64], ws: &mut Workspace) {
-        for k in 0..self.bodies.len() {
+        for &k in &self.active {
             ws.bodies[k] = self.body_state(y, BodyId(k));
         }
         for (m, (marker, motion)) in self.markers.iter().zip(&self.motions).enumerate() {
@@ -461,7 +470,17 @@ impl System {
     /// Evaluate all elements at (t, y) into the workspace (kinematics, outputs, loads).
     pub fn evaluate_elements(&self, t: f64, y: &[f64], ws: &mut Workspace) {
         self.update_kinematics(t, y, ws);
-        ws.frame = self.track.as_ref().map(|r| r.frame(t));
+        match &self.track {
+            Some(run) => {
+                let fresh = matches!(&ws.frame_key,
+                    Some((r, bits)) if Arc::ptr_eq(r, run) && *bits == t.to_bits());
+                if !fresh || ws.frame.is_none() {
+                    ws.frame = Some(run.frame(t));
+                    ws.frame_key = Some((Arc::clone(run), t.to_bits()));
+                }
+            }
+            None => ws.frame = None,
+        }
         for f in ws.force.iter_mut() {
             *f = Vec3::zeros();
         }
@@ -514,7 +533,7 @@ impl System {
     pub fn rhs_into(&self, t: f64, y: &[f64], ws: &mut Workspace, dy: &mut [f64]) {
         self.evaluate_elements(t, y, ws);
         let nb = self.bodies.len();
-        for k in 0..nb {
+        for &k in &self.active {
             let b = &self.bodies[k];
             let qi = 6 * k;
             let ui = 6 * nb + 6 * k;
@@ -648,6 +667,38 @@ impl System {
             state_offset,
             ..self.clone()
         })
+    }
+
+    /// [`Self::subset`] restricted further for one Jacobian probe class: only the markers
+    /// of the kept elements are kept (renumbered), and an evaluation computes the
+    /// kinematics and state rates of only the bodies those markers are fixed to and of
+    /// `bodies` (the probed ones). The rows of the other bodies are left untouched in `dy`:
+    /// they do not depend on the probed states, and the Jacobian does not read them.
+    pub fn restricted(&self, keep: &[bool], bodies: &[usize]) -> Option<System> {
+        let mut sub = self.subset(keep)?;
+        let mut map = vec![usize::MAX; sub.markers.len()];
+        let (mut markers, mut motions) = (Vec::new(), Vec::new());
+        for e in &mut sub.elements {
+            for m in [&mut e.i, &mut e.j] {
+                if map[m.0] == usize::MAX {
+                    map[m.0] = markers.len();
+                    markers.push(sub.markers[m.0].clone());
+                    motions.push(sub.motions[m.0].clone());
+                }
+                *m = MarkerId(map[m.0]);
+            }
+        }
+        let mut active: Vec<usize> = markers
+            .iter()
+            .filter_map(|m| m.body.map(|b| b.0))
+            .chain(bodies.iter().copied().filter(|&b| b < sub.bodies.len()))
+            .collect();
+        active.sort_unstable();
+        active.dedup();
+        sub.markers = markers;
+        sub.motions = motions;
+        sub.active = active;
+        Some(sub)
     }
 
     /// Replace the prescribed motion of a moving ground marker.

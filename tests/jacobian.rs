@@ -155,3 +155,42 @@ fn static_solver_rejects_absurd_input() {
         );
     }
 }
+
+/// Catches a Jacobian probe system (`System::restricted`) that drops a marker or a body
+/// its elements need: for each body of the wagon, the system of the elements reading it
+/// gives, on every body it computes, exactly (bit for bit) the rates of the plain element
+/// subset, while keeping fewer markers and bodies.
+#[test]
+fn restricted_probe_systems_match_the_subset() {
+    use raildyn::solver::jacobian::element_bodies;
+    use raildyn::system::Workspace;
+    let sys = wagon();
+    let y = state(&sys);
+    let (inputs, outputs) = element_bodies(&sys);
+    let nb = sys.n_bodies();
+    let mut smaller = 0;
+    for b in 0..nb {
+        let keep: Vec<bool> = inputs.iter().map(|i| i.contains(&b)).collect();
+        let sub = sys.subset(&keep).unwrap();
+        let res = sys.restricted(&keep, &[b]).unwrap();
+        assert_eq!(res.n_states(), sys.n_states());
+        assert!(res.markers.len() <= sub.markers.len());
+        smaller += usize::from(res.markers.len() < sub.markers.len());
+        let (mut f_sub, mut f_res) = (vec![0.0; sys.n_states()], vec![0.0; sys.n_states()]);
+        sub.rhs_into(0.0, &y, &mut Workspace::new(&sub), &mut f_sub);
+        res.rhs_into(0.0, &y, &mut Workspace::new(&res), &mut f_res);
+        // the bodies the probe reads: b itself and every body its elements load
+        let mut bodies: Vec<usize> = vec![b];
+        for (k, &kept) in keep.iter().enumerate() {
+            if kept {
+                bodies.extend(outputs[k].iter().copied());
+            }
+        }
+        for &a in &bodies {
+            for i in (6 * a..6 * a + 6).chain(6 * nb + 6 * a..6 * nb + 6 * a + 6) {
+                assert_eq!(f_res[i].to_bits(), f_sub[i].to_bits(), "body {b}: row {i}");
+            }
+        }
+    }
+    assert!(smaller > 0, "no probe system was smaller than the subset");
+}

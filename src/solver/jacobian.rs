@@ -465,7 +465,7 @@ fn element_subsystem(
             break;
         }
     }
-    let sub = system.subset(&keep)?;
+    let sub = system.restricted(&keep, bodies)?;
     (sub.n_states() == system.n_states()).then_some(sub)
 }
 

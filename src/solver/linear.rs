@@ -186,6 +186,24 @@ impl Factors {
         if self.singular {
             return Err(LaError::Other("singular Newton matrix".into()));
         }
+        struct Kernel<'a> {
+            f: &'a Factors,
+            b: &'a mut [f64],
+        }
+        impl pulp::WithSimd for Kernel<'_> {
+            type Output = ();
+            #[inline(always)]
+            fn with_simd<S: pulp::Simd>(self, _: S) {
+                self.f.solve_kernel(self.b)
+            }
+        }
+        pulp::Arch::new().dispatch(Kernel { f: self, b });
+        Ok(())
+    }
+
+    /// The body of [`Self::solve`] (inlined into each instruction-set variant).
+    #[inline(always)]
+    fn solve_kernel(&self, b: &mut [f64]) {
         let a = self.a.inner();
         let n = b.len();
         let np = 6 * self.bodies;
@@ -241,7 +259,6 @@ impl Factors {
                 *bi -= di;
             }
         }
-        Ok(())
     }
 }
 
@@ -321,6 +338,43 @@ mod tests {
                 f64::from(i == j) + 50.0 * c * v
             }
         })
+    }
+
+    #[test]
+    #[ignore]
+    fn solve_timing() {
+        let m = newton_matrix(7, 1, 3);
+        let n = m.nrows();
+        let mut f = Factors::new(n, 7);
+        f.factorise(|a| {
+            for j in 0..n {
+                for i in 0..n {
+                    a[(i, j)] = m[(i, j)];
+                }
+            }
+        });
+        let mut b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+        let (mut ta, mut tb) = (0.0, 0.0);
+        for _ in 0..50 {
+            let t0 = std::time::Instant::now();
+            for _ in 0..1000 {
+                f.solve(&mut b).unwrap();
+                b.iter_mut().for_each(|v| *v *= 0.5);
+            }
+            let t1 = std::time::Instant::now();
+            for _ in 0..1000 {
+                f.solve_kernel(&mut b);
+                b.iter_mut().for_each(|v| *v *= 0.5);
+            }
+            let t2 = std::time::Instant::now();
+            ta += (t1 - t0).as_secs_f64();
+            tb += (t2 - t1).as_secs_f64();
+        }
+        println!(
+            "dispatched {:.3} us, baseline {:.3} us",
+            ta / 50e3 * 1e6,
+            tb / 50e3 * 1e6
+        );
     }
 
     fn solve_with(m: &nalgebra::DMatrix<f64>, bodies: usize) -> (Vec<f64>, usize) {
