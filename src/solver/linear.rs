@@ -219,11 +219,9 @@ impl Factors {
         let data = a.as_slice(); // column-major, n rows
         w.copy_from_slice(&b[np..]);
         for (j, &z) in b[..np].iter().enumerate() {
-            if z != 0.0 {
-                let col = &data[j * n + np..(j + 1) * n];
-                for (wi, c) in w.iter_mut().zip(col) {
-                    *wi -= c * z;
-                }
+            let col = &data[j * n + np..(j + 1) * n];
+            for (wi, c) in w.iter_mut().zip(col) {
+                *wi -= c * z;
             }
         }
         let rhs = &mut b[np..];
@@ -233,21 +231,17 @@ impl Factors {
         // L (unit diagonal) then U, column by column
         for j in 0..nr {
             let x = rhs[j];
-            if x != 0.0 {
-                let col = &self.lu.col_as_slice(j)[j + 1..];
-                for (r, c) in rhs[j + 1..].iter_mut().zip(col) {
-                    *r -= c * x;
-                }
+            let col = &self.lu.col_as_slice(j)[j + 1..];
+            for (r, c) in rhs[j + 1..].iter_mut().zip(col) {
+                *r -= c * x;
             }
         }
         for j in (0..nr).rev() {
             let col = self.lu.col_as_slice(j);
             rhs[j] /= col[j];
             let x = rhs[j];
-            if x != 0.0 {
-                for (r, c) in rhs[..j].iter_mut().zip(&col[..j]) {
-                    *r -= c * x;
-                }
+            for (r, c) in rhs[..j].iter_mut().zip(&col[..j]) {
+                *r -= c * x;
             }
         }
         // x_P_k = z_k − D_k x_R(body k's velocities)
@@ -338,43 +332,6 @@ mod tests {
                 f64::from(i == j) + 50.0 * c * v
             }
         })
-    }
-
-    #[test]
-    #[ignore]
-    fn solve_timing() {
-        let m = newton_matrix(7, 1, 3);
-        let n = m.nrows();
-        let mut f = Factors::new(n, 7);
-        f.factorise(|a| {
-            for j in 0..n {
-                for i in 0..n {
-                    a[(i, j)] = m[(i, j)];
-                }
-            }
-        });
-        let mut b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
-        let (mut ta, mut tb) = (0.0, 0.0);
-        for _ in 0..50 {
-            let t0 = std::time::Instant::now();
-            for _ in 0..1000 {
-                f.solve(&mut b).unwrap();
-                b.iter_mut().for_each(|v| *v *= 0.5);
-            }
-            let t1 = std::time::Instant::now();
-            for _ in 0..1000 {
-                f.solve_kernel(&mut b);
-                b.iter_mut().for_each(|v| *v *= 0.5);
-            }
-            let t2 = std::time::Instant::now();
-            ta += (t1 - t0).as_secs_f64();
-            tb += (t2 - t1).as_secs_f64();
-        }
-        println!(
-            "dispatched {:.3} us, baseline {:.3} us",
-            ta / 50e3 * 1e6,
-            tb / 50e3 * 1e6
-        );
     }
 
     fn solve_with(m: &nalgebra::DMatrix<f64>, bodies: usize) -> (Vec<f64>, usize) {
