@@ -25,7 +25,7 @@ use raildyn::track::RigSettings;
 const STEP_RUN: f64 = 0.02;
 
 fn axlebox() -> System {
-    let m = raildyn::model::embedded("axlebox_detailed").unwrap();
+    let m = raildyn::model::embedded_study("axlebox_detailed").unwrap();
     let (spec, _) = raildyn::analysis::axlebox::case_spec(&m, "tare").unwrap();
     raildyn::model::validate::assemble(&spec, "axlebox_detailed").unwrap()
 }
