@@ -36,7 +36,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("laden_critical_speed_search", |b| {
         b.iter(|| {
             black_box(
-                scenario_critical_speed(&laden, &st, &mut |_, _| {})
+                scenario_critical_speed(&laden, &st, true, &|_, _| {})
                     .unwrap()
                     .critical_speed,
             )

@@ -246,22 +246,93 @@ pub fn search_critical_speed(
     mut run: impl FnMut(f64) -> Result<DecayMeasure, String>,
     start: f64,
     step: f64,
+    range: (f64, f64),
+    tolerance: f64,
+) -> Result<SpeedSearch, SearchError> {
+    search_core(
+        |speeds: &[f64]| speeds.iter().map(|&v| run(v)).collect(),
+        None,
+        start,
+        step,
+        range,
+        tolerance,
+    )
+}
+
+/// [`search_critical_speed`] using a second core: with each run the search needs, the run
+/// it would need next is made beside it — the next step while bracketing, and in the
+/// bisection the midpoint of the half where the critical speed is expected: where the
+/// final amplitudes of the bracket's two runs, interpolated linearly, reach `threshold`
+/// (the hunting amplitude), else the half the last bisection step kept. The decisions are
+/// the sequential search's, so the bracket and the critical speed are identical; a
+/// speculative run whose speed is never needed is listed with the others.
+pub fn search_critical_speed_speculative(
+    run: impl Fn(f64) -> Result<DecayMeasure, String> + Sync,
+    threshold: Option<f64>,
+    start: f64,
+    step: f64,
+    range: (f64, f64),
+    tolerance: f64,
+) -> Result<SpeedSearch, SearchError> {
+    use rayon::prelude::*;
+    search_core(
+        |speeds: &[f64]| speeds.par_iter().map(|&v| run(v)).collect(),
+        Some(threshold),
+        start,
+        step,
+        range,
+        tolerance,
+    )
+}
+
+/// The search of [`search_critical_speed`]; `runs` makes the runs of a list of speeds
+/// (the first needed, the second speculative). `speculate`: `None` for none, else the
+/// amplitude threshold of the bisection's guess (`Some(None)`: no threshold).
+fn search_core(
+    mut runs: impl FnMut(&[f64]) -> Vec<Result<DecayMeasure, String>>,
+    speculate: Option<Option<f64>>,
+    start: f64,
+    step: f64,
     (v_min, v_max): (f64, f64),
     tolerance: f64,
 ) -> Result<SpeedSearch, SearchError> {
+    let key = |v: f64| (v * 1e6).round() as u64;
     let mut cache: BTreeMap<u64, (f64, DecayMeasure)> = BTreeMap::new();
-    let mut eval =
-        |v: f64, cache: &mut BTreeMap<u64, (f64, DecayMeasure)>| -> Result<bool, SearchError> {
-            let key = (v * 1e6).round() as u64;
-            if let Some((_, m)) = cache.get(&key) {
-                return Ok(m.stable);
+    // the verdict at `v`, running `next` (if given and new) beside it
+    let mut eval = |v: f64,
+                    next: Option<f64>,
+                    cache: &mut BTreeMap<u64, (f64, DecayMeasure)>|
+     -> Result<bool, SearchError> {
+        if let Some((_, m)) = cache.get(&key(v)) {
+            return Ok(m.stable);
+        }
+        let mut speeds = vec![v];
+        if let Some(n) = next.filter(|n| speculate.is_some() && (v_min..=v_max).contains(n)) {
+            if key(n) != key(v) && !cache.contains_key(&key(n)) {
+                speeds.push(n);
             }
-            let m = run(v).map_err(|reason| SearchError::Run { speed: v, reason })?;
-            cache.insert(key, (v, m));
-            Ok(m.stable)
-        };
+        }
+        let results = runs(&speeds);
+        let mut verdict = None;
+        for (&sv, r) in speeds.iter().zip(results) {
+            match r {
+                Ok(m) => {
+                    cache.insert(key(sv), (sv, m));
+                }
+                // a failed speculative run is made again, and reported, if it is needed
+                Err(reason) if sv == v => {
+                    verdict = Some(Err(SearchError::Run { speed: v, reason }))
+                }
+                Err(_) => {}
+            }
+        }
+        match verdict {
+            Some(e) => e,
+            None => Ok(cache[&key(v)].1.stable),
+        }
+    };
     let mut v = start.clamp(v_min, v_max);
-    let first = eval(v, &mut cache)?;
+    let first = eval(v, Some((v + step).min(v_max)), &mut cache)?;
     let (mut lo, mut hi);
     if first {
         lo = v;
@@ -274,7 +345,7 @@ pub fn search_critical_speed(
                 });
             }
             v = (v + step).min(v_max);
-            if !eval(v, &mut cache)? {
+            if !eval(v, Some((v + step).min(v_max)), &mut cache)? {
                 hi = v;
                 break;
             }
@@ -291,16 +362,39 @@ pub fn search_critical_speed(
                 });
             }
             v = (v - step).max(v_min);
-            if eval(v, &mut cache)? {
+            // if `v` is unstable too the search steps down again
+            if eval(v, Some((v - step).max(v_min)), &mut cache)? {
                 lo = v;
                 break;
             }
             hi = v;
         }
     }
+    let mut last_stable = true;
     while hi - lo > tolerance {
         let mid = 0.5 * (lo + hi);
-        if eval(mid, &mut cache)? {
+        // the next midpoint if `mid` gets the verdict expected
+        let expect_stable = match speculate.flatten() {
+            Some(a) => {
+                let amp = |v: f64| cache.get(&key(v)).map(|(_, m)| m.final_amplitude_m);
+                match (amp(lo), amp(hi)) {
+                    (Some(al), Some(ah)) if al.is_finite() && ah.is_finite() && ah != al => {
+                        lo + (a - al) / (ah - al) * (hi - lo) > mid
+                    }
+                    _ => last_stable,
+                }
+            }
+            None => last_stable,
+        };
+        let next = (hi - mid > tolerance).then(|| {
+            if expect_stable {
+                0.5 * (mid + hi)
+            } else {
+                0.5 * (lo + mid)
+            }
+        });
+        last_stable = eval(mid, next, &mut cache)?;
+        if last_stable {
             lo = mid;
         } else {
             hi = mid;
@@ -350,11 +444,15 @@ pub struct SearchSettings {
 /// Critical speed of a scenario's vehicle by transient runs: at each speed the scenario
 /// (its impulse, contact, vehicle) runs for `duration` seconds and the lateral
 /// displacement of the measured wheelset after the impulse goes through
-/// [`decay_measure`]; a derailment counts as unstable. `progress` sees every run.
+/// [`decay_measure`]; a derailment counts as unstable. `progress` sees every run. With
+/// `speculate` the search makes a second run beside each one
+/// ([`search_critical_speed_speculative`]: the same result in fewer run times when a core
+/// is idle; leave it off where other searches keep the cores busy).
 pub fn scenario_critical_speed(
     base: &crate::scenario::Scenario,
     st: &SearchSettings,
-    progress: &mut dyn FnMut(f64, &DecayMeasure),
+    speculate: bool,
+    progress: &(dyn Fn(f64, &DecayMeasure) + Sync),
 ) -> Result<SpeedSearch, SearchError> {
     let after = base
         .impulse
@@ -415,7 +513,19 @@ pub fn scenario_critical_speed(
         progress(v, &m);
         Ok(m)
     };
-    search_critical_speed(run_at, st.start, st.step, st.range, st.tolerance)
+    if speculate {
+        let threshold = st.criterion.hunting_amplitude;
+        search_critical_speed_speculative(
+            run_at,
+            threshold,
+            st.start,
+            st.step,
+            st.range,
+            st.tolerance,
+        )
+    } else {
+        search_critical_speed(run_at, st.start, st.step, st.range, st.tolerance)
+    }
 }
 
 /// Result of the ramp-down method (issue 9 §1): the vehicle hunts at the start speed and
@@ -509,4 +619,97 @@ pub fn ramp_down(
         envelope,
         note,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    /// A run whose verdict switches at `vc`, with a final amplitude rising through the
+    /// 4 mm threshold there (3 mm below, 5 mm above, linear in between over ±2 m/s).
+    fn fake_run(v: f64, vc: f64) -> Result<DecayMeasure, String> {
+        let a = (4e-3 + 5e-4 * (v - vc)).clamp(3e-3, 5e-3);
+        let mut m = decay_measure(
+            &[0.0, 1.0, 2.0],
+            &[0.0, 1.0, 2.0],
+            &[0.0; 3],
+            0.0,
+            &DecayCriterion::default(),
+        );
+        m.final_amplitude_m = a;
+        m.stable = v < vc;
+        Ok(m)
+    }
+
+    /// Catches a speculative search that decides differently from the sequential one, or
+    /// that fails on a speculative run it never needed: the same bracket and critical
+    /// speed over critical speeds across the range, a failing speculative speed ignored.
+    #[test]
+    fn speculative_search_decides_as_the_sequential_one() {
+        for vc in [12.3, 47.9, 60.23, 62.73, 88.8] {
+            let seq =
+                search_critical_speed(|v| fake_run(v, vc), 40.0, 10.0, (5.0, 100.0), 0.25).unwrap();
+            let made = AtomicUsize::new(0);
+            let spec = search_critical_speed_speculative(
+                |v| {
+                    made.fetch_add(1, Ordering::Relaxed);
+                    fake_run(v, vc)
+                },
+                Some(4e-3),
+                40.0,
+                10.0,
+                (5.0, 100.0),
+                0.25,
+            )
+            .unwrap();
+            assert_eq!(spec.bracket, seq.bracket, "vc {vc}");
+            assert_eq!(spec.critical_speed, seq.critical_speed);
+            assert!(spec.bracket.0 < vc && vc <= spec.bracket.1);
+            // every sequential run is among the speculative search's runs
+            for (v, _) in &seq.runs {
+                assert!(
+                    spec.runs.iter().any(|(w, _)| w == v),
+                    "vc {vc}: {v} missing"
+                );
+            }
+            assert_eq!(made.load(Ordering::Relaxed), spec.runs.len());
+            assert!(spec.runs.len() <= 2 * seq.runs.len());
+        }
+        // a speculative run that fails at a speed the search never needed does not fail
+        // the search
+        let mut checked = 0;
+        for vc in [12.3, 47.9, 60.23, 62.73, 88.8, 33.3, 71.7] {
+            let run = |v| fake_run(v, vc);
+            let seq = search_critical_speed(run, 40.0, 10.0, (5.0, 100.0), 0.25).unwrap();
+            let spec =
+                search_critical_speed_speculative(run, Some(4e-3), 40.0, 10.0, (5.0, 100.0), 0.25)
+                    .unwrap();
+            let Some(&(unneeded, _)) = spec
+                .runs
+                .iter()
+                .find(|(w, _)| !seq.runs.iter().any(|(v, _)| v == w))
+            else {
+                continue;
+            };
+            let failing = search_critical_speed_speculative(
+                |v| {
+                    if v == unneeded {
+                        Err("fails".into())
+                    } else {
+                        fake_run(v, vc)
+                    }
+                },
+                Some(4e-3),
+                40.0,
+                10.0,
+                (5.0, 100.0),
+                0.25,
+            )
+            .unwrap();
+            assert_eq!(failing.bracket, seq.bracket, "vc {vc}");
+            checked += 1;
+        }
+        assert!(checked > 0, "no speculative run was unneeded");
+    }
 }

@@ -422,8 +422,8 @@ pub fn run_case(base: &Scenario, case: &Case, st: &StudySettings) -> CaseResult 
     };
     let mut r = match case.method {
         Method::Transient => {
-            let found =
-                scenario_critical_speed(&s, &st.search, &mut |_, _| {}).map_err(|e| e.to_string());
+            let found = scenario_critical_speed(&s, &st.search, false, &|_, _| {})
+                .map_err(|e| e.to_string());
             from_search(case.clone(), found)
         }
         Method::RampDown => {

@@ -236,10 +236,9 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
     }
     let bars = super::progress::Bars::new();
     let pb = bars.bar("critical speed");
-    let mut runs = 0u64;
-    let found = scenario_critical_speed(&s, &st, &mut |_, _| {
-        runs += 1;
-        pb.set_position((runs * 60).min(1000));
+    // both cores on the one search: the next run it may need is made beside each
+    let found = scenario_critical_speed(&s, &st, true, &|_, _| {
+        pb.inc(60);
     });
     pb.finish_and_clear();
     let found = found.map_err(|e| anyhow::anyhow!("critical-speed search failed: {e}"))?;

@@ -66,8 +66,8 @@ pub fn stability_section(study: Option<&[CaseResult]>) -> Result<Section> {
             .map(|l| {
                 let base =
                     scenario::embedded(&format!("y25_{l}_straight")).map_err(|e| e.to_string())?;
-                let r =
-                    scenario_critical_speed(&base, &st, &mut |_, _| {}).map_err(|e| e.to_string());
+                let r = scenario_critical_speed(&base, &st, false, &|_, _| {})
+                    .map_err(|e| e.to_string());
                 Ok::<_, String>((base, r))
             })
             .collect::<Result<Vec<_>, String>>()
