@@ -386,12 +386,10 @@ fn search_core(
             }
             None => last_stable,
         };
-        let next = (hi - mid > tolerance).then(|| {
-            if expect_stable {
-                0.5 * (mid + hi)
-            } else {
-                0.5 * (lo + mid)
-            }
+        let next = (hi - mid > tolerance).then_some(if expect_stable {
+            0.5 * (mid + hi)
+        } else {
+            0.5 * (lo + mid)
         });
         last_stable = eval(mid, next, &mut cache)?;
         if last_stable {
