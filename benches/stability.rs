@@ -1,7 +1,9 @@
 //! Running stability (issue 9 §5): one transient run of the tare wagon at 60 m/s after
 //! its impulse (8 s simulated: real-time factor = 8 s / time per run) and one whole
 //! critical-speed search of the laden baseline (bracket from 55 m/s in 10 m/s steps,
-//! bisection to 0.25 m/s; target ≤ 5 s). The whole study: `raildyn stability --study all`
+//! bisection to 0.25 m/s; target ≤ 5 s), on both cores (`laden_critical_speed_search`,
+//! what `raildyn stability` does) and sequentially (`…_sequential`, the former search and
+//! the study's per-case one), in one run. The whole study: `raildyn stability --study all`
 //! (docs/stability.md §4).
 
 use std::hint::black_box;
@@ -33,15 +35,20 @@ fn bench(c: &mut Criterion) {
         tolerance: 0.25,
         criterion: DecayCriterion::hunting(HUNTING_AMPLITUDE),
     };
-    g.bench_function("laden_critical_speed_search", |b| {
-        b.iter(|| {
-            black_box(
-                scenario_critical_speed(&laden, &st, true, &|_, _| {})
-                    .unwrap()
-                    .critical_speed,
-            )
-        })
-    });
+    for (name, speculate) in [
+        ("laden_critical_speed_search", true),
+        ("laden_critical_speed_search_sequential", false),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                black_box(
+                    scenario_critical_speed(&laden, &st, speculate, &|_, _| {})
+                        .unwrap()
+                        .critical_speed,
+                )
+            })
+        });
+    }
     g.finish();
 }
 
