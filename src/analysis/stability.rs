@@ -251,6 +251,7 @@ pub fn search_critical_speed(
 ) -> Result<SpeedSearch, SearchError> {
     search_core(
         |speeds: &[f64]| speeds.iter().map(|&v| run(v)).collect(),
+        false,
         None,
         start,
         step,
@@ -277,7 +278,8 @@ pub fn search_critical_speed_speculative(
     use rayon::prelude::*;
     search_core(
         |speeds: &[f64]| speeds.par_iter().map(|&v| run(v)).collect(),
-        Some(threshold),
+        true,
+        threshold,
         start,
         step,
         range,
@@ -286,11 +288,13 @@ pub fn search_critical_speed_speculative(
 }
 
 /// The search of [`search_critical_speed`]; `runs` makes the runs of a list of speeds
-/// (the first needed, the second speculative). `speculate`: `None` for none, else the
-/// amplitude threshold of the bisection's guess (`Some(None)`: no threshold).
+/// (the first needed, the second speculative when `speculate`); `threshold` is the
+/// amplitude the bisection's guess interpolates to (see
+/// [`search_critical_speed_speculative`]).
 fn search_core(
     mut runs: impl FnMut(&[f64]) -> Vec<Result<DecayMeasure, String>>,
-    speculate: Option<Option<f64>>,
+    speculate: bool,
+    threshold: Option<f64>,
     start: f64,
     step: f64,
     (v_min, v_max): (f64, f64),
@@ -307,29 +311,24 @@ fn search_core(
             return Ok(m.stable);
         }
         let mut speeds = vec![v];
-        if let Some(n) = next.filter(|n| speculate.is_some() && (v_min..=v_max).contains(n)) {
+        if let Some(n) = next.filter(|n| speculate && (v_min..=v_max).contains(n)) {
             if key(n) != key(v) && !cache.contains_key(&key(n)) {
                 speeds.push(n);
             }
         }
-        let results = runs(&speeds);
-        let mut verdict = None;
-        for (&sv, r) in speeds.iter().zip(results) {
-            match r {
-                Ok(m) => {
-                    cache.insert(key(sv), (sv, m));
-                }
-                // a failed speculative run is made again, and reported, if it is needed
-                Err(reason) if sv == v => {
-                    verdict = Some(Err(SearchError::Run { speed: v, reason }))
-                }
-                Err(_) => {}
+        let mut results = runs(&speeds).into_iter();
+        let needed = results.next();
+        // a failed speculative run is made again, and reported, if it is needed
+        for (&sv, r) in speeds[1..].iter().zip(results) {
+            if let Ok(m) = r {
+                cache.insert(key(sv), (sv, m));
             }
         }
-        match verdict {
-            Some(e) => e,
-            None => Ok(cache[&key(v)].1.stable),
-        }
+        let m = needed
+            .unwrap_or_else(|| Err("no run made".into()))
+            .map_err(|reason| SearchError::Run { speed: v, reason })?;
+        cache.insert(key(v), (v, m));
+        Ok(m.stable)
     };
     let mut v = start.clamp(v_min, v_max);
     let first = eval(v, Some((v + step).min(v_max)), &mut cache)?;
@@ -374,7 +373,7 @@ fn search_core(
     while hi - lo > tolerance {
         let mid = 0.5 * (lo + hi);
         // the next midpoint if `mid` gets the verdict expected
-        let expect_stable = match speculate.flatten() {
+        let expect_stable = match threshold {
             Some(a) => {
                 let amp = |v: f64| cache.get(&key(v)).map(|(_, m)| m.final_amplitude_m);
                 match (amp(lo), amp(hi)) {
@@ -640,27 +639,28 @@ mod tests {
         Ok(m)
     }
 
+    /// The sequential search of the tests: from 40 m/s in 10 m/s steps over 5–100 m/s.
+    fn sequential(run: impl FnMut(f64) -> Result<DecayMeasure, String>) -> SpeedSearch {
+        search_critical_speed(run, 40.0, 10.0, (5.0, 100.0), 0.25).unwrap()
+    }
+
+    /// The same search on both cores, guessing by the 4 mm threshold.
+    fn speculative(run: impl Fn(f64) -> Result<DecayMeasure, String> + Sync) -> SpeedSearch {
+        search_critical_speed_speculative(run, Some(4e-3), 40.0, 10.0, (5.0, 100.0), 0.25).unwrap()
+    }
+
     /// Catches a speculative search that decides differently from the sequential one, or
     /// that fails on a speculative run it never needed: the same bracket and critical
     /// speed over critical speeds across the range, a failing speculative speed ignored.
     #[test]
     fn speculative_search_decides_as_the_sequential_one() {
         for vc in [12.3, 47.9, 60.23, 62.73, 88.8] {
-            let seq =
-                search_critical_speed(|v| fake_run(v, vc), 40.0, 10.0, (5.0, 100.0), 0.25).unwrap();
+            let seq = sequential(|v| fake_run(v, vc));
             let made = AtomicUsize::new(0);
-            let spec = search_critical_speed_speculative(
-                |v| {
-                    made.fetch_add(1, Ordering::Relaxed);
-                    fake_run(v, vc)
-                },
-                Some(4e-3),
-                40.0,
-                10.0,
-                (5.0, 100.0),
-                0.25,
-            )
-            .unwrap();
+            let spec = speculative(|v| {
+                made.fetch_add(1, Ordering::Relaxed);
+                fake_run(v, vc)
+            });
             assert_eq!(spec.bracket, seq.bracket, "vc {vc}");
             assert_eq!(spec.critical_speed, seq.critical_speed);
             assert!(spec.bracket.0 < vc && vc <= spec.bracket.1);
@@ -679,10 +679,8 @@ mod tests {
         let mut checked = 0;
         for vc in [12.3, 47.9, 60.23, 62.73, 88.8, 33.3, 71.7] {
             let run = |v| fake_run(v, vc);
-            let seq = search_critical_speed(run, 40.0, 10.0, (5.0, 100.0), 0.25).unwrap();
-            let spec =
-                search_critical_speed_speculative(run, Some(4e-3), 40.0, 10.0, (5.0, 100.0), 0.25)
-                    .unwrap();
+            let seq = sequential(run);
+            let spec = speculative(run);
             let Some(&(unneeded, _)) = spec
                 .runs
                 .iter()
@@ -690,21 +688,13 @@ mod tests {
             else {
                 continue;
             };
-            let failing = search_critical_speed_speculative(
-                |v| {
-                    if v == unneeded {
-                        Err("fails".into())
-                    } else {
-                        fake_run(v, vc)
-                    }
-                },
-                Some(4e-3),
-                40.0,
-                10.0,
-                (5.0, 100.0),
-                0.25,
-            )
-            .unwrap();
+            let failing = speculative(|v| {
+                if v == unneeded {
+                    Err("fails".into())
+                } else {
+                    fake_run(v, vc)
+                }
+            });
             assert_eq!(failing.bracket, seq.bracket, "vc {vc}");
             checked += 1;
         }
