@@ -137,6 +137,28 @@ fn bench_jacobian(c: &mut Criterion) {
         g.bench_function(format!("{name}/dense_fd"), |b| {
             b.iter(|| dense_forward_difference(&sys, 0.0, &y))
         });
+        // The cost in right-hand sides from interleaved rounds (min of each over 40
+        // rounds of 50 calls), so that a neighbour's load on the machine, which moves
+        // the two criterion timings above apart, cancels in the ratio.
+        let (mut t_rhs, mut t_jac) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..40 {
+            let c = std::time::Instant::now();
+            for _ in 0..50 {
+                sys.rhs_into(0.0, std::hint::black_box(&y), &mut ws, &mut dy);
+            }
+            t_rhs = t_rhs.min(c.elapsed().as_secs_f64());
+            let c = std::time::Instant::now();
+            for _ in 0..50 {
+                jac.evaluate(0.0, std::hint::black_box(&y), None, Differences::Forward);
+            }
+            t_jac = t_jac.min(c.elapsed().as_secs_f64());
+        }
+        println!(
+            "{name}: one Jacobian = {:.1} right-hand sides (interleaved minima: {:.2} µs / {:.3} µs)",
+            t_jac / t_rhs,
+            t_jac / 50.0 * 1e6,
+            t_rhs / 50.0 * 1e6
+        );
     }
     g.finish();
 }

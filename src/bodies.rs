@@ -124,6 +124,23 @@ impl Default for BodyState {
 }
 
 impl BodyState {
+    /// Set the velocities `u` = (centre velocity, body-axes angular velocity), keeping the
+    /// pose (in place: writing a whole state costs a library memcpy call per body).
+    #[inline]
+    pub fn set_velocities(&mut self, u: &[f64]) {
+        self.velocity = Vec3::new(u[0], u[1], u[2]);
+        self.omega_body = Vec3::new(u[3], u[4], u[5]);
+        self.omega = self.rotation * self.omega_body;
+    }
+
+    /// Set the state from coordinates and velocities as [`Self::from_coordinates`], in place.
+    #[inline]
+    pub fn set_coordinates(&mut self, q: &[f64], u: &[f64]) {
+        self.position = Vec3::new(q[0], q[1], q[2]);
+        self.rotation = rotation_from_cardan(&Vec3::new(q[3], q[4], q[5]));
+        self.set_velocities(u);
+    }
+
     /// State from generalised coordinates q = [r, φ, θ, ψ] and velocities u = [v, ω_body].
     #[inline]
     pub fn from_coordinates(q: &[f64], u: &[f64]) -> Self {
@@ -185,6 +202,48 @@ impl Marker {
                 }
             }
         }
+    }
+}
+
+impl Marker {
+    /// [`Self::state`] written in place.
+    #[inline]
+    pub fn write_state(&self, body: Option<&BodyState>, out: &mut MarkerState) {
+        match body {
+            None => {
+                out.position = self.offset;
+                out.axes = self.axes;
+                out.velocity = Vec3::zeros();
+                out.omega = Vec3::zeros();
+            }
+            Some(b) => {
+                let arm = b.rotation * self.offset;
+                out.position = b.position + arm;
+                out.axes = b.rotation * self.axes;
+                out.velocity = b.velocity + b.omega.cross(&arm);
+                out.omega = b.omega;
+            }
+        }
+    }
+}
+
+impl Marker {
+    /// Update the velocities of `out`, the state of this body-fixed marker, after its
+    /// body's velocities changed and its pose did not.
+    #[inline]
+    pub fn write_velocity(&self, b: &BodyState, out: &mut MarkerState) {
+        out.velocity = b.velocity + b.omega.cross(&(out.position - b.position));
+        out.omega = b.omega;
+    }
+
+    /// Update the position and velocities of `out`, the state of this body-fixed marker,
+    /// after its body moved without turning.
+    #[inline]
+    pub fn write_translated(&self, b: &BodyState, out: &mut MarkerState) {
+        let arm = b.rotation * self.offset;
+        out.position = b.position + arm;
+        out.velocity = b.velocity + b.omega.cross(&arm);
+        out.omega = b.omega;
     }
 }
 

@@ -337,6 +337,12 @@ pub struct Workspace {
 }
 
 impl Workspace {
+    /// Total force and moment about the centre on body `b` of the last evaluation
+    /// (world axes, or the track frame's).
+    pub(crate) fn body_loads(&self, b: usize) -> (Vec3, Vec3) {
+        (self.force[b], self.torque[b])
+    }
+
     /// Scratch sized for `system`.
     pub fn new(system: &System) -> Self {
         let nb = system.bodies.len();
@@ -366,6 +372,11 @@ impl System {
     /// Length of the state vector.
     pub fn n_states(&self) -> usize {
         12 * self.bodies.len() + self.n_element_states() + usize::from(self.track_energy)
+    }
+
+    /// Inverse inertia tensor of body `b` (body axes).
+    pub(crate) fn inv_inertia(&self, b: usize) -> &Mat3 {
+        &self.inv_inertia[b]
     }
 
     /// Number of element internal states (after the body velocities in the state vector).
@@ -453,23 +464,72 @@ impl System {
         BodyState::from_coordinates(&y[qi..qi + 6], &y[ui..ui + 6])
     }
 
-    fn update_kinematics(&self, t: f64, y: &[f64], ws: &mut Workspace) {
+    /// Kinematics of the active bodies and of every marker at (t, y).
+    #[inline]
+    pub(crate) fn update_kinematics(&self, t: f64, y: &[f64], ws: &mut Workspace) {
         for &k in &self.active {
-            ws.bodies[k] = self.body_state(y, BodyId(k));
+            let (qi, ui) = (self.q_index(BodyId(k)), self.u_index(BodyId(k)));
+            ws.bodies[k].set_coordinates(&y[qi..qi + 6], &y[ui..ui + 6]);
         }
-        for (m, (marker, motion)) in self.markers.iter().zip(&self.motions).enumerate() {
-            let mut s = marker.state(marker.body.map(|b| &ws.bodies[b.0]));
-            if let Some(mo) = motion {
-                s.position += mo.direction * mo.displacement.value(t);
-                s.velocity += mo.direction * mo.displacement.rate(t);
-            }
-            ws.markers[m] = s;
+        for ((marker, motion), s) in self.markers.iter().zip(&self.motions).zip(&mut ws.markers) {
+            marker_state(t, marker, motion.as_ref(), &ws.bodies, s);
         }
     }
 
     /// Evaluate all elements at (t, y) into the workspace (kinematics, outputs, loads).
     pub fn evaluate_elements(&self, t: f64, y: &[f64], ws: &mut Workspace) {
         self.update_kinematics(t, y, ws);
+        self.evaluate_loads::<true>(t, y, ws);
+    }
+
+    /// The element outputs of [`Self::evaluate_elements`] (not the loads per body) when
+    /// only `bodies` moved since the kinematics in `ws`, as `how` says: their states are
+    /// taken from `y` and only `markers` (those fixed to them) are recomputed. The
+    /// Jacobian's probes perturb one state slot of a few bodies at a time.
+    #[inline]
+    pub(crate) fn evaluate_elements_moved(
+        &self,
+        t: f64,
+        y: &[f64],
+        ws: &mut Workspace,
+        bodies: &[usize],
+        markers: &[usize],
+        how: Moved,
+    ) {
+        for &k in bodies {
+            let (qi, ui) = (self.q_index(BodyId(k)), self.u_index(BodyId(k)));
+            let b = &mut ws.bodies[k];
+            match how {
+                Moved::Velocities => b.set_velocities(&y[ui..ui + 6]),
+                Moved::Translation => {
+                    b.position = Vec3::new(y[qi], y[qi + 1], y[qi + 2]);
+                    b.set_velocities(&y[ui..ui + 6]);
+                }
+                Moved::Any => b.set_coordinates(&y[qi..qi + 6], &y[ui..ui + 6]),
+            }
+        }
+        for &m in markers {
+            let motion = self.motions[m].as_ref();
+            let marker = &self.markers[m];
+            let s = &mut ws.markers[m];
+            match (how, marker.body) {
+                (Moved::Velocities, Some(b)) if motion.is_none() => {
+                    marker.write_velocity(&ws.bodies[b.0], s)
+                }
+                (Moved::Translation, Some(b)) if motion.is_none() => {
+                    marker.write_translated(&ws.bodies[b.0], s)
+                }
+                _ => marker_state(t, marker, motion, &ws.bodies, s),
+            }
+        }
+        self.evaluate_loads::<false>(t, y, ws);
+    }
+
+    /// The element loop of an evaluation, on the kinematics in `ws`; with `ACCUMULATE`,
+    /// the loads are also summed per body (the Jacobian's probes read the element
+    /// outputs only).
+    #[inline]
+    fn evaluate_loads<const ACCUMULATE: bool>(&self, t: f64, y: &[f64], ws: &mut Workspace) {
         match &self.track {
             Some(run) => {
                 let fresh = matches!(&ws.frame_key,
@@ -481,11 +541,13 @@ impl System {
             }
             None => ws.frame = None,
         }
-        for f in ws.force.iter_mut() {
-            *f = Vec3::zeros();
-        }
-        for tq in ws.torque.iter_mut() {
-            *tq = Vec3::zeros();
+        if ACCUMULATE {
+            for f in ws.force.iter_mut() {
+                *f = Vec3::zeros();
+            }
+            for tq in ws.torque.iter_mut() {
+                *tq = Vec3::zeros();
+            }
         }
         ws.fault = None;
         let nb12 = 12 * self.bodies.len();
@@ -516,6 +578,9 @@ impl System {
                 ws.first_fault.get_or_insert((ElementId(k), t));
             }
             ws.outputs[k] = out;
+            if !ACCUMULATE {
+                continue;
+            }
             if let Some(b) = self.markers[e.i.0].body {
                 let arm = out.point - ws.bodies[b.0].position;
                 ws.force[b.0] += out.force;
@@ -704,6 +769,34 @@ impl System {
     /// Replace the prescribed motion of a moving ground marker.
     pub fn set_ground_motion(&mut self, marker: MarkerId, motion: GroundMotion) {
         self.motions[marker.0] = Some(motion);
+    }
+}
+
+/// How the probed bodies moved since the kinematics a workspace holds
+/// ([`System::evaluate_elements_moved`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Moved {
+    /// Only their velocities changed: the poses are kept.
+    Velocities,
+    /// Their positions and velocities changed, not their orientations.
+    Translation,
+    /// Anything changed.
+    Any,
+}
+
+/// State of `marker` from its body's state in `bodies` and its prescribed motion, in place.
+#[inline(always)]
+fn marker_state(
+    t: f64,
+    marker: &Marker,
+    motion: Option<&GroundMotion>,
+    bodies: &[BodyState],
+    s: &mut MarkerState,
+) {
+    marker.write_state(marker.body.map(|b| &bodies[b.0]), s);
+    if let Some(mo) = motion {
+        s.position += mo.direction * mo.displacement.value(t);
+        s.velocity += mo.direction * mo.displacement.rate(t);
     }
 }
 

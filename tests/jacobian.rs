@@ -41,36 +41,69 @@ fn rows(sys: &System) -> Vec<usize> {
         .collect()
 }
 
+/// The dense central-difference Jacobian (the reference: its truncation error is far
+/// below that of either forward-difference scheme).
+fn dense_central(sys: &System, t: f64, y: &[f64]) -> nalgebra::DMatrix<f64> {
+    let n = sys.n_states();
+    let mut ws = raildyn::system::Workspace::new(sys);
+    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+    let mut m = nalgebra::DMatrix::zeros(n, n);
+    let mut yp = y.to_vec();
+    for j in 0..n {
+        let h = 1e-7 * y[j].abs().max(1.0);
+        yp[j] = y[j] + h;
+        sys.rhs_into(t, &yp, &mut ws, &mut fp);
+        yp[j] = y[j] - h;
+        sys.rhs_into(t, &yp, &mut ws, &mut fm);
+        yp[j] = y[j];
+        for i in 0..n {
+            m[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    m
+}
+
 /// Catches a missed coupling in the structural pattern (a non-zero of the dense
-/// Jacobian outside it) and a wrong value from the grouped element-subset differences.
+/// Jacobian outside it) and a wrong value from the load channels (a wrong objectivity
+/// transfer, a wrong own-body block, a wrong sign): the sparse Jacobian, by forward and
+/// by central differences, against the dense central-difference one. Forward
+/// differences carry a truncation error of order √ε relative, and the columns derived by
+/// objectivity inherit the probed body's; central differences must agree far closer.
+/// Returns the worst relative deviation of the forward scheme.
 fn check(sys: &System) -> f64 {
     let y = state(sys);
-    let dense = dense_forward_difference(sys, 0.01, &y);
-    let mut jac = Jacobian::new(sys);
-    jac.evaluate(0.01, &y, None, Differences::Forward);
-    let sparse = jac.to_dense();
+    let t = 0.01;
+    let structure = dense_forward_difference(sys, t, &y);
+    let reference = dense_central(sys, t, &y);
     let n = sys.n_states();
     let mut worst: f64 = 0.0;
-    for i in rows(sys) {
-        let scale = (0..n).map(|j| dense[(i, j)].abs()).fold(0.0, f64::max);
-        for j in 0..n {
-            if dense[(i, j)] != 0.0 {
+    for (scheme, tol) in [(Differences::Forward, 1e-5), (Differences::Central, 1e-7)] {
+        let mut jac = Jacobian::new(sys);
+        jac.evaluate(t, &y, None, scheme);
+        let sparse = jac.to_dense();
+        for i in rows(sys) {
+            let scale = (0..n).map(|j| reference[(i, j)].abs()).fold(0.0, f64::max);
+            for j in 0..n {
+                if structure[(i, j)] != 0.0 || reference[(i, j)] != 0.0 {
+                    assert!(
+                        jac.pattern().contains(i, j),
+                        "{}: entry ({i}, {j}) = {} outside the pattern",
+                        sys.name,
+                        reference[(i, j)]
+                    );
+                }
+                let err = (sparse[(i, j)] - reference[(i, j)]).abs();
                 assert!(
-                    jac.pattern().contains(i, j),
-                    "{}: entry ({i}, {j}) = {} outside the pattern",
+                    err <= tol * scale + 1e-9,
+                    "{}, {scheme:?}: ({i}, {j}) sparse {} reference {} (row scale {scale:e})",
                     sys.name,
-                    dense[(i, j)]
+                    sparse[(i, j)],
+                    reference[(i, j)]
                 );
+                if scheme == Differences::Forward {
+                    worst = worst.max(err / scale.max(1e-300));
+                }
             }
-            let err = (sparse[(i, j)] - dense[(i, j)]).abs();
-            assert!(
-                err <= 1e-6 * scale + 1e-9,
-                "{}: ({i}, {j}) sparse {} dense {} (row scale {scale:e})",
-                sys.name,
-                sparse[(i, j)],
-                dense[(i, j)]
-            );
-            worst = worst.max(err / scale.max(1e-300));
         }
     }
     worst
@@ -80,14 +113,14 @@ fn check(sys: &System) -> f64 {
 fn axlebox_sparse_jacobian_matches_dense() {
     let sys = axlebox();
     let worst = check(&sys);
-    assert!(worst < 1e-6, "worst relative deviation {worst:e}");
+    println!("{}: worst relative deviation {worst:e}", sys.name);
 }
 
 #[test]
 fn wagon_sparse_jacobian_matches_dense() {
     let sys = wagon();
     let worst = check(&sys);
-    assert!(worst < 1e-6, "worst relative deviation {worst:e}");
+    println!("{}: worst relative deviation {worst:e}", sys.name);
 }
 
 /// Catches a regression of the grouping and the element subsets: a Jacobian must cost
@@ -193,4 +226,162 @@ fn restricted_probe_systems_match_the_subset() {
         }
     }
     assert!(smaller > 0, "no probe system was smaller than the subset");
+}
+
+/// The wagon on track, in a transition curve at speed (equivalent-conicity contact): the
+/// track frame turns and its turn rate changes, so the own-body blocks' frame terms
+/// (transport, Coriolis, frame rotation seen by each body) are checked with the rest.
+#[test]
+fn wagon_on_track_sparse_jacobian_matches_dense() {
+    use raildyn::track::frame::SpeedProfile;
+    let mut s = raildyn::scenario::embedded("y25_tare_straight").unwrap();
+    s.geometry = raildyn::track::geometry_file::embedded("curve_r400").unwrap();
+    s.start = 60.0; // in the entry transition (50 to 90 m)
+    s.speed = SpeedProfile::Constant { speed: 20.0 };
+    let run = raildyn::analysis::running::build(&s).unwrap();
+    let worst = check(&run.system);
+    println!("{}: worst relative deviation {worst:e}", run.system.name);
+}
+
+/// A free spinning body in a sharp transition curve at speed (no elements): the Jacobian
+/// is then the own-body block alone, whose frame terms (transport, Coriolis, the frame's
+/// turn rate and its change seen in body axes) and gyroscopic terms are of the order of
+/// the rows themselves, so a wrong one cannot hide behind a stiff element's entries.
+#[test]
+fn free_body_in_a_turning_frame_matches_dense() {
+    use raildyn::bodies::RigidBody;
+    use raildyn::math::Vec3;
+    use raildyn::track::frame::SpeedProfile;
+    use raildyn::track::run::TrackRun;
+    let mut b = raildyn::system::SystemBuilder::new("spinning body in a curve");
+    let mut body = RigidBody::new(
+        "body",
+        1200.0,
+        [700.0, 150.0, 650.0],
+        Vec3::new(0.3, -0.1, 0.5),
+    );
+    body.angles = Vec3::new(0.05, -0.4, 0.3);
+    body.velocity = Vec3::new(1.0, 0.5, -0.2);
+    body.angular_velocity = Vec3::new(0.3, -40.0, 2.0);
+    b.add_body(body);
+    let mut sys = b.build().unwrap();
+    sys.track = Some(std::sync::Arc::new(TrackRun {
+        geometry: raildyn::track::geometry_file::embedded("curve_r60").unwrap(),
+        irregularities: None,
+        s0: 55.0, // in the 20 m entry transition to R = 60 m
+        speed: SpeedProfile::Constant { speed: 25.0 },
+        rail_half_spacing: 0.75,
+    }));
+    let worst = check(&sys);
+    println!("{}: worst relative deviation {worst:e}", sys.name);
+}
+
+/// Catches an element declared frame-indifferent (`objective`) that is not: the Jacobian
+/// would derive one body's columns wrongly from the other's. Every such element of the
+/// embedded models, at the marker states of a loaded moving state, is evaluated again
+/// after a finite rigid motion of both markers (rotation, translation, and a rigid
+/// velocity field added): its force and couple must rotate with the motion, its moment
+/// about a point moving with it too, and its signal must not change.
+#[test]
+fn objective_elements_move_with_a_rigid_motion() {
+    use raildyn::bodies::MarkerState;
+    use raildyn::elements::{Element, ElementInput, ForceElement};
+    use raildyn::math::Vec3;
+    use raildyn::system::Workspace;
+    let q = nalgebra::Rotation3::from_scaled_axis(Vec3::new(0.3, -0.5, 0.8)).into_inner();
+    let shift = Vec3::new(2.0, -1.0, 0.5);
+    let (dv, dw) = (Vec3::new(0.7, -0.3, 0.2), Vec3::new(-0.4, 0.9, 0.6));
+    let moved = |m: &MarkerState| {
+        let p = q * m.position + shift;
+        MarkerState {
+            position: p,
+            axes: q * m.axes,
+            velocity: q * m.velocity + dv + dw.cross(&p),
+            omega: q * m.omega + dw,
+        }
+    };
+    let laden = raildyn::model::embedded("y25_laden").unwrap();
+    let laden = RigSystem::new(&laden, &RigSettings::default(), &|_| {
+        TimeFunction::Constant { value: 0.0 }
+    })
+    .unwrap()
+    .system;
+    // (where, name, element, marker i, marker j, signals)
+    let mut cases: Vec<(String, String, Element, MarkerState, MarkerState, Vec<f64>)> = Vec::new();
+    for sys in [axlebox(), wagon(), laden] {
+        let y = state(&sys);
+        let mut ws = Workspace::new(&sys);
+        sys.evaluate_elements(0.01, &y, &mut ws);
+        for e in &sys.elements {
+            let (mi, mj) = (ws.markers[e.i.0], ws.markers[e.j.0]);
+            let what = (sys.name.clone(), e.name.clone(), e.element.clone());
+            cases.push((what.0, what.1, what.2, mi, mj, ws.signals.clone()));
+        }
+    }
+    // kinds no embedded model uses, between two moving, turned markers
+    let turned = |axis: Vec3, p: Vec3, v: Vec3, w: Vec3| MarkerState {
+        position: p,
+        axes: nalgebra::Rotation3::from_scaled_axis(axis).into_inner(),
+        velocity: v,
+        omega: w,
+    };
+    let mi = turned(
+        Vec3::new(0.1, 0.05, -0.2),
+        Vec3::new(0.3, 0.1, -0.012),
+        Vec3::new(0.2, -0.1, -0.3),
+        Vec3::new(0.5, 0.2, -0.1),
+    );
+    let mj = turned(
+        Vec3::new(-0.05, 0.1, 0.15),
+        Vec3::new(0.28, 0.12, 0.0),
+        Vec3::new(-0.1, 0.3, 0.1),
+        Vec3::new(-0.2, 0.1, 0.3),
+    );
+    let spring =
+        raildyn::elements::TableSpring::new(&[[0.0, 0.0], [0.01, 100.0], [0.02, 400.0]], 5.0)
+            .unwrap();
+    cases.push((
+        "standalone".into(),
+        "table spring".into(),
+        Element::TableSpring(spring),
+        mi,
+        mj,
+        vec![],
+    ));
+    let mut checked = std::collections::BTreeSet::new();
+    for (sys, name, element, mi, mj, signals) in &cases {
+        if !element.objective() {
+            continue;
+        }
+        let a = element.evaluate(&ElementInput::new(0.01, mi, mj, signals));
+        let (mi2, mj2) = (moved(mi), moved(mj));
+        let b = element.evaluate(&ElementInput::new(0.01, &mi2, &mj2, signals));
+        let scale = a.force.norm() + a.torque.norm() + 1.0;
+        let m_a = a.torque + a.point.cross(&a.force);
+        let m_b = b.torque + (b.point - shift).cross(&b.force);
+        for (what, got, want) in [
+            ("force", b.force, q * a.force),
+            ("couple", b.torque, q * a.torque),
+            ("moment", m_b, q * m_a),
+        ] {
+            assert!(
+                (got - want).norm() <= 1e-9 * scale * (1.0 + a.point.norm()),
+                "{sys} `{name}` ({}): {what} {got:?}, expected {want:?}",
+                element.kind()
+            );
+        }
+        assert!((b.signal - a.signal).abs() <= 1e-9 * (a.signal.abs() + 1.0));
+        checked.insert(element.kind());
+    }
+    println!("checked kinds: {checked:?}");
+    for kind in [
+        "joint",
+        "bushing",
+        "bump_stop",
+        "table_spring",
+        "friction_surface",
+        "axlebox_lenoir",
+    ] {
+        assert!(checked.contains(kind), "no `{kind}` element checked");
+    }
 }

@@ -230,6 +230,11 @@ impl AxleboxLenoir {
 }
 
 impl ForceElement for AxleboxLenoir {
+    /// Relative marker kinematics only (checked in the tests below).
+    fn objective(&self) -> bool {
+        true
+    }
+
     #[inline]
     fn evaluate(&self, input: &ElementInput<'_>) -> ElementOutput {
         self.output(input).0

@@ -29,6 +29,11 @@ impl BumpStop {
 }
 
 impl ForceElement for BumpStop {
+    /// Relative marker kinematics only (checked in the tests below).
+    fn objective(&self) -> bool {
+        true
+    }
+
     #[inline]
     fn evaluate(&self, input: &ElementInput<'_>) -> ElementOutput {
         let (delta, rate) = self.penetration(input);

@@ -43,6 +43,11 @@ impl Bushing {
 }
 
 impl ForceElement for Bushing {
+    /// Relative marker kinematics only (checked in the tests below).
+    fn objective(&self) -> bool {
+        true
+    }
+
     #[inline]
     fn evaluate(&self, input: &ElementInput<'_>) -> ElementOutput {
         let rel = Relative::of(input.i, input.j);

@@ -69,6 +69,11 @@ impl FrictionSurface {
 }
 
 impl ForceElement for FrictionSurface {
+    /// Relative marker kinematics only (checked in the tests below).
+    fn objective(&self) -> bool {
+        true
+    }
+
     #[inline]
     fn evaluate(&self, input: &ElementInput<'_>) -> ElementOutput {
         let rel = Relative::of(input.i, input.j);

@@ -96,6 +96,11 @@ impl Joint {
 }
 
 impl ForceElement for Joint {
+    /// Relative marker kinematics only (checked in the tests below).
+    fn objective(&self) -> bool {
+        true
+    }
+
     #[inline]
     fn evaluate(&self, input: &ElementInput<'_>) -> ElementOutput {
         let zj = input.j.axes.column(2).into_owned();

@@ -213,6 +213,16 @@ pub trait ForceElement {
 
     /// Rewrite the signal references (assembly reorders elements and assigns slots).
     fn remap_inputs(&mut self, _f: &mut dyn FnMut(&mut SignalRef)) {}
+
+    /// Whether the loads are frame-indifferent: they depend on the two markers' relative
+    /// motion only (and on signals that do), so a rigid displacement of both markers
+    /// rotates and moves the loads with them and a rigid velocity field added to both
+    /// changes nothing. No time, track or absolute position. The Jacobian then obtains
+    /// the derivatives by one marker's body from those by the other's
+    /// ([`crate::solver::jacobian`]); `test_util::check_objectivity` tests the claim.
+    fn objective(&self) -> bool {
+        false
+    }
 }
 
 macro_rules! define_element_enum {
@@ -275,6 +285,11 @@ macro_rules! define_element_enum {
             fn remap_inputs(&mut self, f: &mut dyn FnMut(&mut SignalRef)) {
                 match self {
                     $(Element::$variant(e) => e.remap_inputs(f),)*
+                }
+            }
+            fn objective(&self) -> bool {
+                match self {
+                    $(Element::$variant(e) => e.objective(),)*
                 }
             }
         }

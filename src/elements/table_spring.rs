@@ -107,6 +107,11 @@ impl TableSpring {
 }
 
 impl ForceElement for TableSpring {
+    /// Relative marker kinematics only (checked in the tests below).
+    fn objective(&self) -> bool {
+        true
+    }
+
     #[inline]
     fn evaluate(&self, input: &ElementInput<'_>) -> ElementOutput {
         let rel = Relative::of(input.i, input.j);

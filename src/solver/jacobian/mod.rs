@@ -14,16 +14,16 @@
 //! The energy accumulator's row (ė = Σ power loss, a diagnostic that nothing reads) is left
 //! out, and so is its column, which is zero: a dense row would forbid any column grouping.
 //!
-//! ## Evaluation: grouped finite differences on element subsets
-//! Curtis–Powell–Reid grouping (Curtis, Powell & Reid 1974, "On the estimation of sparse
-//! Jacobian matrices", IMA J. Appl. Math. 13): columns whose row sets are disjoint are
-//! perturbed together and recovered from one difference. Bodies are grouped greedily into
-//! classes whose bodies share no row (in the body graph: no two within distance two); each
-//! class is probed with twelve evaluations, one per state slot. Each evaluation runs only
-//! the elements whose loads can change — those reading a body of the class, plus their
-//! signal sources — on a copy of the system holding just them, so a probe of a class costs
-//! a fraction of one right-hand side. Subtracting the same subset at the base point cancels
-//! the loads of everything left out exactly (their contributions do not move).
+//! ## Evaluation: load channels ([`channels`])
+//! Finite differences of element loads, not of the rates: each element's loads are
+//! differenced by the 12 states of one body it reads, on a copy of the system holding
+//! only the elements probed together; a frame-indifferent element between two bodies
+//! gives the second body's columns from the first's by objectivity (a common rigid
+//! motion of both moves its loads with it), so it costs 12 evaluations, not 24. Bodies
+//! no channel of another reads are probed together (Curtis, Powell & Reid 1974, "On the
+//! estimation of sparse Jacobian matrices", IMA J. Appl. Math. 13). The loads enter the
+//! rates linearly (F/m, J⁻¹Rᵀ·M), and each body's own terms at fixed loads (kinematic
+//! rows, gyroscopic and track-frame terms) are in closed form ([`body`]).
 //! When element states exist (dense rows), the evaluator falls back to grouped differences
 //! of the whole right-hand side over the pattern.
 
@@ -32,6 +32,9 @@ use std::collections::BTreeSet;
 use nalgebra::DMatrix;
 
 use crate::system::{System, Workspace};
+
+mod body;
+mod channels;
 
 /// Sparsity pattern of a square matrix, compressed by column (row indices sorted).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -190,12 +193,14 @@ pub enum Differences {
 /// One evaluation: columns perturbed together (disjoint row sets).
 type Probe = Vec<usize>;
 
-/// Columns probed on one system: either a subset of the elements or the whole system.
+/// How the columns are obtained.
 #[derive(Debug, Clone)]
-struct Group {
-    /// The subsystem with only the elements that the probed bodies can change; `None`: all.
-    sub: Option<(System, Workspace)>,
-    probes: Vec<Probe>,
+enum Scheme {
+    /// Load channels on element subsets ([`channels`]).
+    Channels(Box<channels::Channels>),
+    /// Grouped differences of the whole right-hand side over the pattern (with element
+    /// states, whose rows and columns are dense).
+    Whole(Vec<Probe>),
 }
 
 /// Evaluator of the sparse Jacobian of a system's right-hand side (module doc).
@@ -203,7 +208,7 @@ struct Group {
 pub struct Jacobian<'a> {
     system: &'a System,
     pattern: Pattern,
-    groups: Vec<Group>,
+    scheme: Scheme,
     values: Vec<f64>,
     ws: Workspace,
     y_pert: Vec<f64>,
@@ -228,22 +233,15 @@ impl<'a> Jacobian<'a> {
         let pattern = structural_pattern(system);
         let n = system.n_states();
         let wanted: BTreeSet<usize> = columns.iter().copied().filter(|&j| j < n).collect();
-        let groups = if extra_states(system).is_empty() {
-            body_class_groups(system, &pattern, &wanted)
-        } else {
-            None
-        }
-        .unwrap_or_else(|| {
-            vec![Group {
-                sub: None,
-                probes: greedy_probes(&pattern, &wanted),
-            }]
-        });
+        let scheme = match channels::Channels::new(system, &pattern, &wanted) {
+            Some(c) => Scheme::Channels(Box::new(c)),
+            None => Scheme::Whole(greedy_probes(&pattern, &wanted)),
+        };
         Self {
             system,
             values: vec![0.0; pattern.nnz()],
             pattern,
-            groups,
+            scheme,
             ws: Workspace::new(system),
             y_pert: vec![0.0; n],
             f_base: vec![0.0; n],
@@ -267,7 +265,10 @@ impl<'a> Jacobian<'a> {
 
     /// Number of probes (perturbed evaluations) per forward-difference Jacobian.
     pub fn probes(&self) -> usize {
-        self.groups.iter().map(|g| g.probes.len()).sum()
+        match &self.scheme {
+            Scheme::Channels(c) => c.probes(),
+            Scheme::Whole(p) => p.len(),
+        }
     }
 
     /// Evaluations of the right-hand side or of an element subset, since creation.
@@ -302,60 +303,70 @@ impl<'a> Jacobian<'a> {
         m
     }
 
-    /// Evaluate at (t, y). `f0` = f(t, y) if the caller has it (saves one evaluation of a
-    /// whole-system group in forward differences). Allocation-free.
+    /// Evaluate at (t, y). `f0` = f(t, y) if the caller has it (saves one evaluation in
+    /// the whole-system scheme's forward differences). Allocation-free.
     pub fn evaluate(&mut self, t: f64, y: &[f64], f0: Option<&[f64]>, scheme: Differences) {
         let system = self.system;
-        for g in self.groups.iter_mut() {
-            let whole = g.sub.is_none();
-            let (sys, ws): (&System, &mut Workspace) = match &mut g.sub {
-                Some((s, w)) => (s, w),
-                None => (system, &mut self.ws),
-            };
-            let cost = sys.elements.len();
-            if scheme == Differences::Forward {
-                match (f0, whole) {
-                    (Some(f), true) => self.f_base.copy_from_slice(f),
-                    _ => {
-                        sys.rhs_into(t, y, ws, &mut self.f_base);
-                        self.evaluations += 1;
-                        self.element_evaluations += cost;
-                    }
-                }
+        let probes = match &mut self.scheme {
+            Scheme::Channels(c) => {
+                let (e, k) = c.evaluate(
+                    system,
+                    t,
+                    y,
+                    &mut self.ws,
+                    &mut self.y_pert,
+                    &mut self.values,
+                    scheme,
+                );
+                self.evaluations += e;
+                self.element_evaluations += k;
+                return;
             }
-            for probe in &g.probes {
-                self.y_pert.copy_from_slice(y);
-                let rel = match scheme {
-                    Differences::Forward => f64::EPSILON.sqrt(),
-                    Differences::Central => 1e-7,
-                };
-                for &j in probe {
-                    let yp = y[j] + rel * y[j].abs().max(1.0);
-                    // the step actually taken (exactly representable difference)
-                    self.steps[j] = yp - y[j];
-                    self.y_pert[j] = yp;
-                }
-                sys.rhs_into(t, &self.y_pert, ws, &mut self.f_plus);
-                self.evaluations += 1;
-                self.element_evaluations += cost;
-                if scheme == Differences::Central {
-                    for &j in probe {
-                        self.y_pert[j] = y[j] - self.steps[j];
-                    }
-                    sys.rhs_into(t, &self.y_pert, ws, &mut self.f_minus);
+            Scheme::Whole(p) => p,
+        };
+        let cost = system.elements.len();
+        if scheme == Differences::Forward {
+            match f0 {
+                Some(f) => self.f_base.copy_from_slice(f),
+                None => {
+                    system.rhs_into(t, y, &mut self.ws, &mut self.f_base);
                     self.evaluations += 1;
                     self.element_evaluations += cost;
                 }
+            }
+        }
+        let rel = match scheme {
+            Differences::Forward => f64::EPSILON.sqrt(),
+            Differences::Central => 1e-7,
+        };
+        for probe in probes.iter() {
+            self.y_pert.copy_from_slice(y);
+            for &j in probe {
+                let yp = y[j] + rel * y[j].abs().max(1.0);
+                // the step actually taken (exactly representable difference)
+                self.steps[j] = yp - y[j];
+                self.y_pert[j] = yp;
+            }
+            system.rhs_into(t, &self.y_pert, &mut self.ws, &mut self.f_plus);
+            self.evaluations += 1;
+            self.element_evaluations += cost;
+            if scheme == Differences::Central {
                 for &j in probe {
-                    let start = self.pattern.col_start[j];
-                    let rows = &self.pattern.rows[start..self.pattern.col_start[j + 1]];
-                    let h = self.steps[j];
-                    for (v, &i) in self.values[start..].iter_mut().zip(rows) {
-                        *v = match scheme {
-                            Differences::Forward => (self.f_plus[i] - self.f_base[i]) / h,
-                            Differences::Central => (self.f_plus[i] - self.f_minus[i]) / (2.0 * h),
-                        };
-                    }
+                    self.y_pert[j] = y[j] - self.steps[j];
+                }
+                system.rhs_into(t, &self.y_pert, &mut self.ws, &mut self.f_minus);
+                self.evaluations += 1;
+                self.element_evaluations += cost;
+            }
+            for &j in probe {
+                let start = self.pattern.col_start[j];
+                let rows = &self.pattern.rows[start..self.pattern.col_start[j + 1]];
+                let h = self.steps[j];
+                for (v, &i) in self.values[start..].iter_mut().zip(rows) {
+                    *v = match scheme {
+                        Differences::Forward => (self.f_plus[i] - self.f_base[i]) / h,
+                        Differences::Central => (self.f_plus[i] - self.f_minus[i]) / (2.0 * h),
+                    };
                 }
             }
         }
@@ -379,94 +390,6 @@ fn greedy_probes(pattern: &Pattern, wanted: &BTreeSet<usize>) -> Vec<Probe> {
         }
     }
     probes.into_iter().map(|(p, _)| p).collect()
-}
-
-/// Body classes (greedy, bodies of a class share no row) with their element subsystems;
-/// `None` if a subsystem cannot be formed.
-fn body_class_groups(
-    system: &System,
-    pattern: &Pattern,
-    wanted: &BTreeSet<usize>,
-) -> Option<Vec<Group>> {
-    let nb = system.n_bodies();
-    let body_columns = |b: usize| {
-        (0..6)
-            .map(move |k| 6 * b + k)
-            .chain((0..6).map(move |k| 6 * nb + 6 * b + k))
-    };
-    let mut classes: Vec<(Vec<usize>, BTreeSet<usize>)> = Vec::new();
-    for b in 0..nb {
-        let rows: BTreeSet<usize> = body_columns(b)
-            .flat_map(|j| pattern.column(j).iter().copied())
-            .collect();
-        match classes.iter_mut().find(|(_, used)| used.is_disjoint(&rows)) {
-            Some((bodies, used)) => {
-                bodies.push(b);
-                used.extend(rows);
-            }
-            None => classes.push((vec![b], rows)),
-        }
-    }
-    let (inputs, _) = element_bodies(system);
-    let mut groups = Vec::new();
-    for (bodies, _) in classes {
-        let probes: Vec<Probe> = (0..12)
-            .map(|slot| {
-                bodies
-                    .iter()
-                    .map(|&b| {
-                        if slot < 6 {
-                            6 * b + slot
-                        } else {
-                            6 * nb + 6 * b + slot - 6
-                        }
-                    })
-                    .filter(|j| wanted.contains(j))
-                    .collect::<Probe>()
-            })
-            .filter(|p| !p.is_empty())
-            .collect();
-        if probes.is_empty() {
-            continue;
-        }
-        let sub = element_subsystem(system, &inputs, &bodies)?;
-        let ws = Workspace::new(&sub);
-        groups.push(Group {
-            sub: Some((sub, ws)),
-            probes,
-        });
-    }
-    Some(groups)
-}
-
-/// A copy of `system` with only the elements whose loads depend on `bodies`, and the
-/// signal sources they read (kept in evaluation order, dependencies renumbered).
-fn element_subsystem(
-    system: &System,
-    inputs: &[BTreeSet<usize>],
-    bodies: &[usize],
-) -> Option<System> {
-    let ne = system.elements.len();
-    let mut keep: Vec<bool> = (0..ne)
-        .map(|k| bodies.iter().any(|b| inputs[k].contains(b)))
-        .collect();
-    // sources of kept elements, transitively (to a fixed point: order is not assumed)
-    for _ in 0..=ne {
-        let mut changed = false;
-        for k in 0..ne {
-            if keep[k] {
-                for s in sources(system, k) {
-                    changed |= !keep[s];
-                    keep[s] = true;
-                }
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
-    let sub = system.restricted(&keep, bodies)?;
-    (sub.n_states() == system.n_states()).then_some(sub)
 }
 
 /// The dense forward-difference Jacobian, one whole right-hand side per column (the
