@@ -71,6 +71,13 @@ fn dense_central(sys: &System, t: f64, y: &[f64]) -> nalgebra::DMatrix<f64> {
 /// objectivity inherit the probed body's; central differences must agree far closer.
 /// Returns the worst relative deviation of the forward scheme.
 fn check(sys: &System) -> f64 {
+    check_within(sys, false)
+}
+
+/// [`check`]; with `one_sided`, the forward scheme is compared with the dense forward
+/// differences (same steps) instead: near the kinks of a tabulated contact law both
+/// one-sided slopes differ from the central one by far more than √ε.
+fn check_within(sys: &System, one_sided: bool) -> f64 {
     let y = state(sys);
     let t = 0.01;
     let structure = dense_forward_difference(sys, t, &y);
@@ -78,6 +85,11 @@ fn check(sys: &System) -> f64 {
     let n = sys.n_states();
     let mut worst: f64 = 0.0;
     for (scheme, tol) in [(Differences::Forward, 1e-5), (Differences::Central, 1e-7)] {
+        let reference = if one_sided && scheme == Differences::Forward {
+            &structure
+        } else {
+            &reference
+        };
         let mut jac = Jacobian::new(sys);
         jac.evaluate(t, &y, None, scheme);
         let sparse = jac.to_dense();
@@ -228,19 +240,32 @@ fn restricted_probe_systems_match_the_subset() {
     assert!(smaller > 0, "no probe system was smaller than the subset");
 }
 
-/// The wagon on track, in a transition curve at speed (equivalent-conicity contact): the
-/// track frame turns and its turn rate changes, so the own-body blocks' frame terms
-/// (transport, Coriolis, frame rotation seen by each body) are checked with the rest.
+/// The wagon on track, in a transition curve at speed, with equivalent-conicity and with
+/// profile contact (S1002/UIC60, FASTSIM): the track frame turns and its turn rate
+/// changes, so the own-body blocks' frame terms (transport, Coriolis, frame rotation seen
+/// by each body) are checked with the rest.
 #[test]
 fn wagon_on_track_sparse_jacobian_matches_dense() {
     use raildyn::track::frame::SpeedProfile;
-    let mut s = raildyn::scenario::embedded("y25_tare_straight").unwrap();
-    s.geometry = raildyn::track::geometry_file::embedded("curve_r400").unwrap();
-    s.start = 60.0; // in the entry transition (50 to 90 m)
-    s.speed = SpeedProfile::Constant { speed: 20.0 };
-    let run = raildyn::analysis::running::build(&s).unwrap();
-    let worst = check(&run.system);
-    println!("{}: worst relative deviation {worst:e}", run.system.name);
+    for (level, one_sided) in [("conicity", false), ("profile", true)] {
+        let mut s = raildyn::scenario::embedded("y25_tare_straight").unwrap();
+        if level == "profile" {
+            let text = "name = \"p\"\nvehicle = \"y25_tare\"\ntrack = \"straight\"\n\
+                        speed = 20.0\nduration = 1.0\n[contact]\nlevel = \"profile\"\n\
+                        friction = 0.3\ncreep_law = \"fastsim\"\n";
+            let source = raildyn::model::compose::Source::Embedded("profile".into());
+            s = raildyn::scenario::parse(text, &source).unwrap();
+        }
+        s.geometry = raildyn::track::geometry_file::embedded("curve_r400").unwrap();
+        s.start = 60.0; // in the entry transition (50 to 90 m)
+        s.speed = SpeedProfile::Constant { speed: 20.0 };
+        let run = raildyn::analysis::running::build(&s).unwrap();
+        let worst = check_within(&run.system, one_sided);
+        println!(
+            "{} ({level}): worst relative deviation {worst:e}",
+            run.system.name
+        );
+    }
 }
 
 /// A free spinning body in a sharp transition curve at speed (no elements): the Jacobian
