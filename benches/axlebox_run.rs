@@ -63,6 +63,33 @@ fn bench_runs(c: &mut Criterion) {
                 })
             });
         }
+        // The speed-up of the default over the old scheme from interleaved runs (min of
+        // five each): criterion times the variants minutes apart, and a neighbour's load
+        // on the machine moves them apart by more than the difference asked about.
+        let time = |ode: &OdeSettings| {
+            let clock = std::time::Instant::now();
+            let run = integrate(&sys, &y0, 0.0, 2.0, settings.dt_out, ode, &mut |_| {});
+            assert!(run.completed().is_ok());
+            clock.elapsed().as_secs_f64()
+        };
+        let old = OdeSettings {
+            method: Method::Bdf,
+            jacobian: JacobianScheme::DenseFd,
+            linear_solver: LinearSolver::Dense,
+            ..settings.ode.clone()
+        };
+        let (mut t_old, mut t_new) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..5 {
+            t_old = t_old.min(time(&old));
+            t_new = t_new.min(time(&settings.ode));
+        }
+        println!(
+            "{name}: default {:.1} ms, old scheme {:.1} ms: {:.2}x (interleaved minima); real-time factor {:.1}",
+            t_new * 1e3,
+            t_old * 1e3,
+            t_old / t_new,
+            2.0 / t_new
+        );
     }
     g.finish();
 }
