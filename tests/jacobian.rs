@@ -135,13 +135,14 @@ fn wagon_sparse_jacobian_matches_dense() {
     println!("{}: worst relative deviation {worst:e}", sys.name);
 }
 
-/// Catches a regression of the grouping and the element subsets: a Jacobian must cost
-/// at most a third of the dense scheme's n + 1 right-hand sides of element work (issue 7
-/// asks ≤ 15 on the wagon; see docs/multibody.md for what finite differences can reach).
+/// Catches a regression of the load channels (a pair no longer derived by objectivity, a
+/// class split, an element evaluated in a probe that does not need it): a Jacobian must
+/// cost at most issue 7's 15 right-hand sides of element work (counted, not timed: 13 =
+/// 12 probes per element plus the base point, on both systems).
 #[test]
 fn jacobian_cost_in_rhs_equivalents() {
     for sys in [wagon(), axlebox()] {
-        let limit = (sys.n_states() + 1) as f64 / 3.0;
+        let limit = 15.0;
         let y = state(&sys);
         let mut jac = Jacobian::new(&sys);
         jac.evaluate(0.0, &y, None, Differences::Forward);
