@@ -493,7 +493,7 @@ impl Channels {
 }
 
 /// Keep the signal sources of kept elements, transitively.
-pub(super) fn close_over_sources(system: &System, keep: &mut [bool]) {
+fn close_over_sources(system: &System, keep: &mut [bool]) {
     let ne = keep.len();
     for _ in 0..=ne {
         let mut changed = false;
