@@ -144,16 +144,9 @@ impl BodyState {
     /// State from generalised coordinates q = [r, φ, θ, ψ] and velocities u = [v, ω_body].
     #[inline]
     pub fn from_coordinates(q: &[f64], u: &[f64]) -> Self {
-        let angles = Vec3::new(q[3], q[4], q[5]);
-        let rotation = rotation_from_cardan(&angles);
-        let omega_body = Vec3::new(u[3], u[4], u[5]);
-        Self {
-            position: Vec3::new(q[0], q[1], q[2]),
-            rotation,
-            velocity: Vec3::new(u[0], u[1], u[2]),
-            omega: rotation * omega_body,
-            omega_body,
-        }
+        let mut s = Self::default();
+        s.set_coordinates(q, u);
+        s
     }
 }
 
@@ -185,28 +178,13 @@ impl Marker {
     /// World state of this marker given its body's state (`None` for the ground).
     #[inline]
     pub fn state(&self, body: Option<&BodyState>) -> MarkerState {
-        match body {
-            None => MarkerState {
-                position: self.offset,
-                axes: self.axes,
-                velocity: Vec3::zeros(),
-                omega: Vec3::zeros(),
-            },
-            Some(b) => {
-                let arm = b.rotation * self.offset;
-                MarkerState {
-                    position: b.position + arm,
-                    axes: b.rotation * self.axes,
-                    velocity: b.velocity + b.omega.cross(&arm),
-                    omega: b.omega,
-                }
-            }
-        }
+        let mut s = MarkerState::default();
+        self.write_state(body, &mut s);
+        s
     }
-}
 
-impl Marker {
-    /// [`Self::state`] written in place.
+    /// [`Self::state`] written in place (returning the state by value costs a library
+    /// memcpy call per marker).
     #[inline]
     pub fn write_state(&self, body: Option<&BodyState>, out: &mut MarkerState) {
         match body {
@@ -217,17 +195,12 @@ impl Marker {
                 out.omega = Vec3::zeros();
             }
             Some(b) => {
-                let arm = b.rotation * self.offset;
-                out.position = b.position + arm;
                 out.axes = b.rotation * self.axes;
-                out.velocity = b.velocity + b.omega.cross(&arm);
-                out.omega = b.omega;
+                self.write_translated(b, out);
             }
         }
     }
-}
 
-impl Marker {
     /// Update the velocities of `out`, the state of this body-fixed marker, after its
     /// body's velocities changed and its pose did not.
     #[inline]

@@ -1,6 +1,7 @@
 //! The shared sparse Jacobian against the dense finite-difference one, on the detailed
 //! axle box and the wagon on the rig, and the static solver on absurd input.
 
+use raildyn::analysis::eigen::linearise;
 use raildyn::analysis::statics::{static_loads, RigSystem};
 use raildyn::motion::TimeFunction;
 use raildyn::solver::jacobian::dense_forward_difference;
@@ -41,28 +42,6 @@ fn rows(sys: &System) -> Vec<usize> {
         .collect()
 }
 
-/// The dense central-difference Jacobian (the reference: its truncation error is far
-/// below that of either forward-difference scheme).
-fn dense_central(sys: &System, t: f64, y: &[f64]) -> nalgebra::DMatrix<f64> {
-    let n = sys.n_states();
-    let mut ws = raildyn::system::Workspace::new(sys);
-    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
-    let mut m = nalgebra::DMatrix::zeros(n, n);
-    let mut yp = y.to_vec();
-    for j in 0..n {
-        let h = 1e-7 * y[j].abs().max(1.0);
-        yp[j] = y[j] + h;
-        sys.rhs_into(t, &yp, &mut ws, &mut fp);
-        yp[j] = y[j] - h;
-        sys.rhs_into(t, &yp, &mut ws, &mut fm);
-        yp[j] = y[j];
-        for i in 0..n {
-            m[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
-        }
-    }
-    m
-}
-
 /// Catches a missed coupling in the structural pattern (a non-zero of the dense
 /// Jacobian outside it) and a wrong value from the load channels (a wrong objectivity
 /// transfer, a wrong own-body block, a wrong sign): the sparse Jacobian, by forward and
@@ -81,7 +60,9 @@ fn check_within(sys: &System, one_sided: bool) -> f64 {
     let y = state(sys);
     let t = 0.01;
     let structure = dense_forward_difference(sys, t, &y);
-    let reference = dense_central(sys, t, &y);
+    // the dense central-difference Jacobian (of the eigenvalue analysis): its truncation
+    // error is far below that of either forward-difference scheme
+    let reference = linearise(sys, t, &y);
     let n = sys.n_states();
     let mut worst: f64 = 0.0;
     for (scheme, tol) in [(Differences::Forward, 1e-5), (Differences::Central, 1e-7)] {

@@ -81,6 +81,14 @@ struct Class {
     markers: Vec<usize>,
 }
 
+impl Class {
+    /// The class's element outputs at `y_pert`, where only its bodies moved, as `how` says.
+    fn probe(&mut self, t: f64, y_pert: &[f64], how: Moved) {
+        self.sub
+            .evaluate_elements_moved(t, y_pert, &mut self.ws, &self.bodies, &self.markers, how);
+    }
+}
+
 /// The channel evaluator of one system (module doc).
 #[derive(Debug, Clone)]
 pub(super) struct Channels {
@@ -118,6 +126,16 @@ fn block_pos(pattern: &Pattern, nb: usize, row: usize, b: usize) -> Option<Block
         *p = pattern.col_start[j] + k;
     }
     Some(pos)
+}
+
+/// The load of a channel's elements, `(element, sign)` in the numbering of `outputs`,
+/// about `c`.
+#[inline]
+fn channel_load(elements: &[(usize, f64)], outputs: &[ElementOutput], c: &Vec3) -> Load {
+    elements
+        .iter()
+        .map(|&(k, s)| s * load(&outputs[k], c))
+        .sum()
 }
 
 /// An element's load about `c`.
@@ -322,8 +340,8 @@ impl Channels {
         12 * self.classes.len()
     }
 
-    /// Evaluate into `values` (pattern order). `ws` receives the base evaluation; `steps`
-    /// and `y_pert` are scratch of the state size. Returns (evaluations, element
+    /// Evaluate into `values` (pattern order). `ws` receives the base evaluation; `y_pert`
+    /// is scratch of the state size (left equal to `y`). Returns (evaluations, element
     /// evaluations) made.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn evaluate(
@@ -342,11 +360,7 @@ impl Channels {
         let mut element_evals = system.elements.len();
         for ch in &mut self.channels {
             let c = ws.bodies[ch.probed].position;
-            ch.base = ch
-                .elements
-                .iter()
-                .map(|&(k, s)| s * load(&ws.outputs[k], &c))
-                .sum();
+            ch.base = channel_load(&ch.elements, &ws.outputs, &c);
         }
         let rel = match scheme {
             Differences::Forward => f64::EPSILON.sqrt(),
@@ -367,38 +381,20 @@ impl Channels {
                     let j = column(nb, b, slot);
                     y_pert[j] = y[j] + rel * y[j].abs().max(1.0);
                 }
-                class.sub.evaluate_elements_moved(
-                    t,
-                    y_pert,
-                    &mut class.ws,
-                    &class.bodies,
-                    &class.markers,
-                    how,
-                );
+                class.probe(t, y_pert, how);
                 evals += 1;
                 element_evals += class.sub.elements.len();
                 if scheme == Differences::Central {
                     for &i in &class.channels {
                         let ch = &self.channels[i];
                         let c = ws.bodies[ch.probed].position;
-                        self.plus[i] = ch
-                            .sub_elements
-                            .iter()
-                            .map(|&(k, s)| s * load(&class.ws.outputs[k], &c))
-                            .sum();
+                        self.plus[i] = channel_load(&ch.sub_elements, &class.ws.outputs, &c);
                     }
                     for &b in &class.bodies {
                         let j = column(nb, b, slot);
                         y_pert[j] = y[j] - (y_pert[j] - y[j]);
                     }
-                    class.sub.evaluate_elements_moved(
-                        t,
-                        y_pert,
-                        &mut class.ws,
-                        &class.bodies,
-                        &class.markers,
-                        how,
-                    );
+                    class.probe(t, y_pert, how);
                     evals += 1;
                     element_evals += class.sub.elements.len();
                 }
@@ -406,11 +402,7 @@ impl Channels {
                     let ch = &mut self.channels[i];
                     let j = column(nb, ch.probed, slot);
                     let c = ws.bodies[ch.probed].position;
-                    let w: Load = ch
-                        .sub_elements
-                        .iter()
-                        .map(|&(k, s)| s * load(&class.ws.outputs[k], &c))
-                        .sum();
+                    let w = channel_load(&ch.sub_elements, &class.ws.outputs, &c);
                     // the steps actually taken (exactly representable differences)
                     let dcol = match scheme {
                         Differences::Forward => (w - ch.base) * (1.0 / (y_pert[j] - y[j])),
