@@ -59,3 +59,42 @@ fn eigen_critical_speed_matches_routh_hurwitz() {
     assert!((v_eig / vc - 1.0).abs() < 1e-3, "{v_eig} vs {vc}");
     assert!((f / f_cf - 1.0).abs() < 1e-2, "{f} vs {f_cf}");
 }
+
+/// Catches an eigenvalue analysis whose shared sparse Jacobian misses a coupling the
+/// dense one has: the tare wagon on straight track at 30 m/s (conicity contact, friction
+/// as χ dampers, at its equilibrium) has the same ten least-damped eigenvalues from the
+/// shared central-difference Jacobian as from dense central differences of the whole
+/// right-hand side, to 1e-6 of |λ| + 1e-3.
+#[test]
+fn wagon_modes_from_the_shared_jacobian_match_dense_differences() {
+    use raildyn::solver::jacobian::dense_central_difference;
+    let mut s = raildyn::scenario::embedded("y25_tare_straight").unwrap();
+    s.impulse = None;
+    s.speed = SpeedProfile::Constant { speed: 30.0 };
+    let sys = raildyn::analysis::running::build(&s).unwrap().system;
+    let (y, _) =
+        raildyn::analysis::track_statics::equilibrium_on_track(&sys, &StaticSettings::default())
+            .unwrap();
+    let shared = modes(&sys, &linearise(&sys, 0.0, &y)).unwrap();
+    let dense = modes(&sys, &dense_central_difference(&sys, 0.0, &y)).unwrap();
+    assert!(shared.len() >= 10);
+    for (a, b) in shared.iter().zip(&dense).take(10) {
+        let size = a.real.hypot(a.imag);
+        let d = (a.real - b.real).hypot(a.imag - b.imag);
+        assert!(
+            d <= 1e-6 * size + 1e-3,
+            "shared {} {:+}i vs dense {} {:+}i",
+            a.real,
+            a.imag,
+            b.real,
+            b.imag
+        );
+    }
+    let h = least_damped_hunting(&shared).expect("a hunting mode");
+    eprintln!(
+        "tare wagon, 30 m/s: hunting λ = {:.4} {:+.4}i, {} modes",
+        h.real,
+        h.imag,
+        shared.len()
+    );
+}

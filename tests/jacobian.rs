@@ -1,10 +1,9 @@
 //! The shared sparse Jacobian against the dense finite-difference one, on the detailed
 //! axle box and the wagon on the rig, and the static solver on absurd input.
 
-use raildyn::analysis::eigen::linearise;
 use raildyn::analysis::statics::{static_loads, RigSystem};
 use raildyn::motion::TimeFunction;
-use raildyn::solver::jacobian::dense_forward_difference;
+use raildyn::solver::jacobian::{dense_central_difference, dense_forward_difference};
 use raildyn::solver::{Differences, Jacobian};
 use raildyn::system::System;
 use raildyn::track::RigSettings;
@@ -60,9 +59,9 @@ fn check_within(sys: &System, one_sided: bool) -> f64 {
     let y = state(sys);
     let t = 0.01;
     let structure = dense_forward_difference(sys, t, &y);
-    // the dense central-difference Jacobian (of the eigenvalue analysis): its truncation
-    // error is far below that of either forward-difference scheme
-    let reference = linearise(sys, t, &y);
+    // the dense central-difference Jacobian: its truncation error is far below that of
+    // either forward-difference scheme
+    let reference = dense_central_difference(sys, t, &y);
     let n = sys.n_states();
     let mut worst: f64 = 0.0;
     for (scheme, tol) in [(Differences::Forward, 1e-5), (Differences::Central, 1e-7)] {

@@ -7,7 +7,8 @@
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use crate::system::{System, Workspace};
+use crate::solver::jacobian::{Differences, Jacobian};
+use crate::system::System;
 
 /// One eigenvalue with its mode description.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -37,25 +38,15 @@ pub fn coordinate_names(system: &System) -> Vec<String> {
         .collect()
 }
 
-/// Central-difference Jacobian ∂f/∂y at (t, y), steps 1e-7·max(1, |y_j|).
+/// The Jacobian ∂f/∂y at (t, y): the shared sparse evaluator
+/// ([`crate::solver::jacobian::Jacobian`], the integrator's and the static solver's), with
+/// central differences, so that at a kink of a contact table the slope is the mean of both
+/// sides. States outside the structural pattern (the energy accumulator's row, a
+/// diagnostic nothing reads) are zero.
 pub fn linearise(system: &System, t: f64, y: &[f64]) -> DMatrix<f64> {
-    let n = system.n_states();
-    let mut ws = Workspace::new(system);
-    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
-    let mut yp = y.to_vec();
-    let mut a = DMatrix::zeros(n, n);
-    for j in 0..n {
-        let h = 1e-7 * y[j].abs().max(1.0);
-        yp[j] = y[j] + h;
-        system.rhs_into(t, &yp, &mut ws, &mut fp);
-        yp[j] = y[j] - h;
-        system.rhs_into(t, &yp, &mut ws, &mut fm);
-        yp[j] = y[j];
-        for i in 0..n {
-            a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
-        }
-    }
-    a
+    let mut jac = Jacobian::new(system);
+    jac.evaluate(t, y, None, Differences::Central);
+    jac.to_dense()
 }
 
 /// Why the eigen analysis failed.

@@ -413,3 +413,26 @@ pub fn dense_forward_difference(system: &System, t: f64, y: &[f64]) -> DMatrix<f
     }
     m
 }
+
+/// The dense central-difference Jacobian, two whole right-hand sides per column, steps
+/// 1e-7·max(1, |y_j|) (the reference the sparse evaluator's central scheme is tested
+/// against: its truncation error is O(h²), below the forward schemes' O(h)).
+pub fn dense_central_difference(system: &System, t: f64, y: &[f64]) -> DMatrix<f64> {
+    let n = system.n_states();
+    let mut ws = Workspace::new(system);
+    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+    let mut yp = y.to_vec();
+    let mut m = DMatrix::zeros(n, n);
+    for j in 0..n {
+        let h = (y[j] + 1e-7 * y[j].abs().max(1.0)) - y[j];
+        yp[j] = y[j] + h;
+        system.rhs_into(t, &yp, &mut ws, &mut fp);
+        yp[j] = y[j] - h;
+        system.rhs_into(t, &yp, &mut ws, &mut fm);
+        yp[j] = y[j];
+        for i in 0..n {
+            m[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    m
+}
