@@ -485,6 +485,63 @@ fn stability_brackets_the_critical_speed() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--range"));
 }
 
+/// Catches `--method` or `--load both` ignored or misreported: the eigenvalue method for
+/// both loads gives one object per load with the two friction treatments and no transient
+/// search, the tare one equal to `raildyn eigen --critical` over the same range; the
+/// friction study restricted to eigenvalues has only the Linear cases, and a study without
+/// eigenvalue cases is an input error naming `--method`.
+#[test]
+fn stability_method_and_both_loads() {
+    let j = json_ok(&["stability", "--load", "both", "--method", "eigen", "--json"]);
+    let loads = j["loads"].as_array().expect("one object per load");
+    assert_eq!(loads.len(), 2);
+    for (o, load) in loads.iter().zip(["tare", "laden"]) {
+        assert_eq!(o["load"], load);
+        assert!(
+            o.get("search").is_none(),
+            "no transient search with --method eigen"
+        );
+        for k in ["removed", "viscous"] {
+            assert!(o["eigen"][k]["note"].is_string(), "{load} {k}: {o}");
+        }
+    }
+    let direct = json_ok(&[
+        "eigen",
+        "--friction",
+        "viscous",
+        "--critical",
+        "5",
+        "100",
+        "--json",
+    ]);
+    let a = loads[0]["eigen"]["viscous"]["speed_m_s"].as_f64().unwrap();
+    let b = direct["critical_speed"]["speed_m_s"].as_f64().unwrap();
+    assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    let study = json_ok(&[
+        "stability",
+        "--study",
+        "friction",
+        "--load",
+        "tare",
+        "--method",
+        "eigen",
+        "--json",
+    ]);
+    let cases = study["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 2, "the two Linear cases");
+    assert!(cases
+        .iter()
+        .all(|c| c["case"]["method"].as_str().unwrap().starts_with("eigen")));
+    let e = &study["eigen"]["tare"];
+    assert!((e["viscous_critical_speed_m_s"].as_f64().unwrap() - b).abs() < 1e-9);
+    let bad = raildyn()
+        .args(["stability", "--study", "conicity", "--method", "eigen"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("--method"), "{}", stderr(&bad));
+}
+
 /// One case of a study.json as `raildyn stability --study --out` writes it.
 fn study_case(index: usize, table: &str, speed: f64) -> serde_json::Value {
     serde_json::json!({

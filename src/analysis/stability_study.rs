@@ -49,6 +49,13 @@ pub enum Method {
     RampDown,
 }
 
+impl Method {
+    /// Whether the case is an eigenvalue analysis (no transient runs).
+    pub fn is_eigen(self) -> bool {
+        matches!(self, Method::EigenRemoved | Method::EigenViscous)
+    }
+}
+
 /// Deceleration of the ramp-down cases [m/s²].
 pub const RAMP_DECELERATION: f64 = 0.5;
 
@@ -634,6 +641,47 @@ pub fn impulse_rows(results: &[CaseResult]) -> Vec<ImpulseRow> {
             critical_speed_m_s: r.critical_speed_m_s,
         })
         .collect()
+}
+
+/// The linear critical speed of one load case (the JSON's `eigen` object).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EigenSummary {
+    /// Friction removed (μ = 0, the seed's "Linear" column) [m/s].
+    pub critical_speed_m_s: Option<f64>,
+    /// Hunting frequency at it [Hz].
+    pub frequency_hz: Option<f64>,
+    /// Friction as viscous dampers of slope χ [m/s].
+    pub viscous_critical_speed_m_s: Option<f64>,
+    /// Hunting frequency at it [Hz].
+    pub viscous_frequency_hz: Option<f64>,
+}
+
+/// The baseline eigenvalue cases by load ("tare", "laden"), in case order.
+pub fn eigen_summary(results: &[CaseResult]) -> std::collections::BTreeMap<String, EigenSummary> {
+    let mut out = std::collections::BTreeMap::new();
+    for r in results
+        .iter()
+        .filter(|r| r.case.variant == Variant::default() && r.case.method.is_eigen())
+    {
+        let e = out.entry(r.case.load.clone()).or_insert(EigenSummary {
+            critical_speed_m_s: None,
+            frequency_hz: None,
+            viscous_critical_speed_m_s: None,
+            viscous_frequency_hz: None,
+        });
+        match r.case.method {
+            Method::EigenRemoved => {
+                e.critical_speed_m_s = r.critical_speed_m_s;
+                e.frequency_hz = r.frequency_hz;
+            }
+            Method::EigenViscous => {
+                e.viscous_critical_speed_m_s = r.critical_speed_m_s;
+                e.viscous_frequency_hz = r.frequency_hz;
+            }
+            Method::Transient | Method::RampDown => {}
+        }
+    }
+    out
 }
 
 /// Every case as Markdown tables, one per table and load, ours beside the seed's.

@@ -7,6 +7,7 @@ use anyhow::Result;
 
 use super::run::{scenario_for, Args as RunArgs, ContactArg};
 use super::wagon::Load;
+use crate::analysis::eigen::{linear_critical_speed, FrictionTreatment};
 use crate::analysis::stability::{
     scenario_critical_speed, DecayCriterion, SearchSettings, HUNTING_AMPLITUDE,
 };
@@ -19,9 +20,15 @@ pub struct Args {
     /// Scenario file (default: the embedded `y25_<load>_straight`, with its impulse).
     #[arg(long, value_name = "FILE")]
     pub scenario: Option<std::path::PathBuf>,
-    /// Load case of the embedded default scenario.
-    #[arg(long, value_enum, default_value = "tare")]
-    pub load: Load,
+    /// Load case(s) of the embedded default scenario (default: tare for one search, both
+    /// for `--study`; `--loads` is accepted as an alias).
+    #[arg(long, value_enum, alias = "loads")]
+    pub load: Option<LoadsArg>,
+    /// Method: transient runs after the impulse, the eigenvalues' linear critical speed
+    /// (friction removed and as χ dampers), or both (default: transient for one search,
+    /// both for `--study`).
+    #[arg(long, value_enum)]
+    pub method: Option<MethodArg>,
     /// Vehicle model file instead of the scenario's.
     #[arg(long, value_name = "FILE")]
     pub model: Option<std::path::PathBuf>,
@@ -51,9 +58,6 @@ pub struct Args {
     /// Run the study's tables instead of one search (seed Tables 4.3–4.7, Fig. 4.3).
     #[arg(long, value_enum)]
     pub study: Option<Study>,
-    /// Load cases of the study.
-    #[arg(long = "loads", value_enum, default_value = "both")]
-    pub loads: LoadsArg,
     /// Run only every N-th case of the study, starting at the K-th (K/N, 1-based).
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
@@ -74,7 +78,7 @@ pub enum CriterionArg {
     Decay,
 }
 
-/// Load cases of a study.
+/// Load cases of a search or a study.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum LoadsArg {
     /// Tare only.
@@ -83,6 +87,37 @@ pub enum LoadsArg {
     Laden,
     /// Both.
     Both,
+}
+
+impl LoadsArg {
+    /// The load cases, tare first.
+    fn loads(self) -> &'static [Load] {
+        match self {
+            LoadsArg::Tare => &[Load::Tare],
+            LoadsArg::Laden => &[Load::Laden],
+            LoadsArg::Both => &[Load::Tare, Load::Laden],
+        }
+    }
+}
+
+/// How the critical speed is found (`docs/stability.md` §1, §2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Nonlinear transient runs after the lateral impulse (and, in a study, the ramp-down).
+    Transient,
+    /// Eigenvalues of the linearised vehicle: friction removed and as χ dampers.
+    Eigen,
+    /// Both.
+    Both,
+}
+
+impl MethodArg {
+    fn transient(self) -> bool {
+        self != MethodArg::Eigen
+    }
+    fn eigen(self) -> bool {
+        self != MethodArg::Transient
+    }
 }
 
 const CLI: &str = "<command line>";
@@ -150,13 +185,35 @@ fn run_study(a: &Args, which: Study, search: SearchSettings) -> Result<ExitCode>
         )
         .into());
     }
-    let loads: &[Load] = match a.loads {
-        LoadsArg::Tare => &[Load::Tare],
-        LoadsArg::Laden => &[Load::Laden],
-        LoadsArg::Both => &[Load::Tare, Load::Laden],
-    };
+    let loads = a.load.unwrap_or(LoadsArg::Both).loads();
+    let method = a.method.unwrap_or(MethodArg::Both);
     let names: Vec<&str> = loads.iter().map(|l| l.name()).collect();
     let mut cases = study::cases(which, &names);
+    cases.retain(|c| {
+        if c.method.is_eigen() {
+            method.eigen()
+        } else {
+            method.transient()
+        }
+    });
+    if cases.is_empty() {
+        return Err(InputError::new(
+            CLI,
+            "--method",
+            format!(
+                "--study {} has no {} cases",
+                clap::ValueEnum::to_possible_value(&which)
+                    .map(|v| v.get_name().to_string())
+                    .unwrap_or_default(),
+                if method.eigen() {
+                    "eigenvalue"
+                } else {
+                    "transient"
+                }
+            ),
+        )
+        .into());
+    }
     if let Some(sh) = &a.shard {
         let (k, n) = parse_shard(sh)?;
         cases = study::shard(cases, k, n);
@@ -221,50 +278,108 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
         )
         .into());
     }
-    let s = scenario_for(&a.run_args(a.load))?;
-    let st = SearchSettings {
-        wheelset: s.impulse.as_ref().map(|i| i.wheelset).unwrap_or(1),
-        duration: a.duration,
-        range: (lo, hi),
-        start: v0,
-        step,
-        tolerance: 0.25,
-        criterion: criterion(&a)?,
+    let search_settings = |s: &crate::scenario::Scenario| -> Result<SearchSettings> {
+        Ok(SearchSettings {
+            wheelset: s.impulse.as_ref().map(|i| i.wheelset).unwrap_or(1),
+            duration: a.duration,
+            range: (lo, hi),
+            start: v0,
+            step,
+            tolerance: 0.25,
+            criterion: criterion(&a)?,
+        })
     };
     if let Some(which) = a.study {
+        let first = a.load.unwrap_or(LoadsArg::Both).loads()[0];
+        let st = search_settings(&scenario_for(&a.run_args(first))?)?;
         return run_study(&a, which, st);
     }
-    let bars = super::progress::Bars::new();
-    let pb = bars.bar("critical speed");
-    // both cores on the one search: the next run it may need is made beside each
-    let found = scenario_critical_speed(&s, &st, true, &|_, _| {
-        pb.inc(60);
-    });
-    pb.finish_and_clear();
-    let found = found.map_err(|e| anyhow::anyhow!("critical-speed search failed: {e}"))?;
+    let loads = a.load.unwrap_or(LoadsArg::Tare).loads();
+    if a.scenario.is_some() && loads.len() > 1 {
+        return Err(InputError::new(
+            CLI,
+            "--load",
+            "both load cases need the embedded y25_<load>_straight scenarios, not --scenario",
+        )
+        .into());
+    }
+    let method = a.method.unwrap_or(MethodArg::Transient);
+    let mut objects = Vec::new();
+    let mut text = String::new();
+    for &load in loads {
+        let s = scenario_for(&a.run_args(load))?;
+        let st = search_settings(&s)?;
+        let mut j = serde_json::json!({ "load": load.name(), "scenario": s.name, "settings": st });
+        if method.transient() {
+            let bars = super::progress::Bars::new();
+            let pb = bars.bar(&format!("critical speed, {}", load.name()));
+            // both cores on the one search: the next run it may need is made beside each
+            let found = scenario_critical_speed(&s, &st, true, &|_, _| {
+                pb.inc(60);
+            });
+            pb.finish_and_clear();
+            let found = found.map_err(|e| {
+                anyhow::anyhow!("critical-speed search failed ({}): {e}", load.name())
+            })?;
+            text += &search_text(&s.name, &found);
+            j["search"] = serde_json::to_value(&found)?;
+        }
+        if method.eigen() {
+            let mut e = serde_json::Map::new();
+            for (key, friction) in [
+                ("removed", FrictionTreatment::Removed),
+                ("viscous", FrictionTreatment::Viscous),
+            ] {
+                let c = linear_critical_speed(&s, friction, lo, hi).map_err(|e| {
+                    anyhow::anyhow!("eigenvalue analysis failed ({}): {e}", load.name())
+                })?;
+                text += &format!(
+                    "{}: linear critical speed, friction {key}: {} ({})\n",
+                    s.name,
+                    match (c.speed_m_s, c.frequency_hz) {
+                        (Some(v), Some(f)) => format!("{v:.2} m/s, hunting at {f:.3} Hz"),
+                        (Some(v), None) => format!("{v:.2} m/s"),
+                        _ => "none in the range".to_string(),
+                    },
+                    c.note
+                );
+                e.insert(key.to_string(), serde_json::to_value(&c)?);
+            }
+            j["eigen"] = serde_json::Value::Object(e);
+        }
+        objects.push(j);
+    }
     if a.json {
-        let j = serde_json::json!({ "scenario": s.name, "settings": st, "search": found });
+        let j = match objects.len() {
+            1 => objects.remove(0),
+            _ => serde_json::json!({ "loads": objects }),
+        };
         super::print_out(&(serde_json::to_string_pretty(&j)? + "\n"))?;
     } else {
-        let mut t = format!(
-            "{}: critical speed {:.2} m/s (stable at {:.2}, unstable at {:.2})\n",
-            s.name, found.critical_speed, found.bracket.0, found.bracket.1
-        );
-        t += "  V [m/s]  verdict   decay [1/km]  peak mm  final mm  f [Hz]  wavelength m\n";
-        for (v, m) in &found.runs {
-            t += &format!(
-                "{v:>9.3}  {:<8} {:>12.3} {:>8.3} {:>9.3} {:>7.3} {:>13.2}\n",
-                if m.stable { "stable" } else { "unstable" },
-                m.decay_rate_per_m * 1e3,
-                m.peak_amplitude_m * 1e3,
-                m.final_amplitude_m * 1e3,
-                m.frequency_hz,
-                m.wavelength_m
-            );
-        }
-        super::print_out(&t)?;
+        super::print_out(&text)?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// One search as text: the critical speed and every run's measure.
+fn search_text(name: &str, found: &crate::analysis::stability::SpeedSearch) -> String {
+    let mut t = format!(
+        "{}: critical speed {:.2} m/s (stable at {:.2}, unstable at {:.2})\n",
+        name, found.critical_speed, found.bracket.0, found.bracket.1
+    );
+    t += "  V [m/s]  verdict   decay [1/km]  peak mm  final mm  f [Hz]  wavelength m\n";
+    for (v, m) in &found.runs {
+        t += &format!(
+            "{v:>9.3}  {:<8} {:>12.3} {:>8.3} {:>9.3} {:>7.3} {:>13.2}\n",
+            if m.stable { "stable" } else { "unstable" },
+            m.decay_rate_per_m * 1e3,
+            m.peak_amplitude_m * 1e3,
+            m.final_amplitude_m * 1e3,
+            m.frequency_hz,
+            m.wavelength_m
+        );
+    }
+    t
 }
 
 /// Print (and with `out`, write) a study's results: tables, Fig. 4.3, every case.
@@ -278,6 +393,7 @@ fn emit(
         "settings": settings,
         "tables": study::tables(results),
         "impulse": study::impulse_rows(results),
+        "eigen": study::eigen_summary(results),
         "cases": results,
     });
     if let Some(dir) = out {
