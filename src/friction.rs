@@ -17,13 +17,14 @@
 //! relative to the surface). A normal load N ≤ 0 (lift-off) gives no force.
 
 /// Resisting force magnitude law of seed eq. (1), evaluated as `a·L/√(L² + a²)` with
-/// `a = χ|v|`, `L = μN`, which is exact and has no division by a vanishing `L`.
+/// `a = χ|v|`, `L = μN` (the root by [`crate::math::norm2`]), which is exact and has no
+/// division by a vanishing `L`.
 #[inline]
 fn saturate(a: f64, limit: f64) -> f64 {
     if limit <= 0.0 || a == 0.0 {
         return 0.0;
     }
-    a * limit / limit.hypot(a)
+    a * limit / crate::math::norm2(limit, a)
 }
 
 /// Parameters of a regularised Coulomb contact.
@@ -64,14 +65,14 @@ pub fn friction_force_1d(v: f64, normal: f64, mu: f64, chi: f64) -> f64 {
 /// Written as −v·χ/√(1 + (χ|v|/(μN))²), it is smooth through v = 0.
 #[inline]
 pub fn friction_force_2d(v: [f64; 2], normal: f64, mu: f64, chi: f64) -> [f64; 2] {
-    let speed = v[0].hypot(v[1]);
+    let speed = crate::math::norm2(v[0], v[1]);
     let limit = mu * normal;
     if limit <= 0.0 || speed == 0.0 {
         return [0.0, 0.0];
     }
     let a = chi * speed;
     // factor = χ / √(1 + (a/L)²) = χ·L/√(L² + a²)
-    let factor = chi * limit / limit.hypot(a);
+    let factor = chi * limit / crate::math::norm2(limit, a);
     [-factor * v[0], -factor * v[1]]
 }
 

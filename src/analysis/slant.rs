@@ -158,8 +158,11 @@ impl Default for SlantSettings {
             settle_tolerance: 0.01,
             quasi_static_steps: 12,
             rig: RigSettings::default(),
+            // rtol 1e-8: at 1e-6 the dynamic tare bogie twist of wheel 41 jumped by 0.76 %
+            // of Q0 with the rounding (docs/wagon.md §4); 1e-8 is within 1e-4 of Q0 of
+            // 1e-9 and costs no measurable time
             ode: OdeSettings {
-                rtol: 1e-6,
+                rtol: 1e-8,
                 atol_position: 1e-9,
                 atol_velocity: 1e-6,
                 ..OdeSettings::default()

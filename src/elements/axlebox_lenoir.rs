@@ -432,7 +432,7 @@ mod tests {
         let a = tare();
         let out = a.forces(&Vec3::new(-1e-5, 0.0, 0.03), &Vec3::new(0.0, 0.3, -0.4));
         let limit = a.friction.mu * (out.pusher_normal + out.guide_contact + out.stop_contact);
-        let f = out.friction[0].hypot(out.friction[1]);
+        let f = crate::math::norm2(out.friction[0], out.friction[1]);
         assert!(f <= limit * (1.0 + 1e-12));
         assert!(f > 0.99 * limit);
         // opposite to the sliding velocity

@@ -94,7 +94,7 @@ impl FrictionSpring {
         let e = [d[0] - s[0], d[1] - s[1]];
         let k = self.stiffness;
         let limit = self.law.mu * n.max(0.0);
-        let e_mag = e[0].hypot(e[1]);
+        let e_mag = crate::math::norm2(e[0], e[1]);
         let chi = self.law.chi;
         let v = slip_speed(k * e_mag, chi, limit, PARALLEL_DAMPING_RATIO * chi);
         // ṡ = v·e/|e|; near e = 0, v ≈ K|e|/(χ + c_p), so the ratio stays finite
@@ -123,7 +123,7 @@ impl FrictionSpring {
         let loads = ElementOutput {
             force: input.j.axes * Vec3::new(st.force[0], st.force[1], 0.0),
             point: input.i.position,
-            signal: st.force[0].hypot(st.force[1]),
+            signal: crate::math::norm2(st.force[0], st.force[1]),
             power_loss: -(st.force[0] * st.slip_rate[0] + st.force[1] * st.slip_rate[1]),
             energy: 0.5 * self.stiffness * (e[0] * e[0] + e[1] * e[1]),
             ..ElementOutput::default()

@@ -84,7 +84,7 @@ impl ForceElement for FrictionSurface {
         ElementOutput {
             force: input.j.axes * f_local,
             point: input.i.position,
-            signal: f[0].hypot(f[1]),
+            signal: crate::math::norm2(f[0], f[1]),
             power_loss: dissipated_power(f, v),
             ..ElementOutput::default()
         }

@@ -66,6 +66,8 @@ struct Factors {
     /// Row permutation of the LU: row i of P·S is row `perm[i]` of S.
     perm: Vec<usize>,
     perm_inv: Vec<usize>,
+    /// 1/U_ii: the back substitution multiplies (a chain of divisions is latency-bound).
+    u_diag_inv: Vec<f64>,
     scratch: MemBuffer,
     /// Work vector of the solve (length of R).
     work: RefCell<Vec<f64>>,
@@ -91,6 +93,7 @@ impl Factors {
             lu: Mat::zeros(nr, nr),
             perm: vec![0; nr],
             perm_inv: vec![0; nr],
+            u_diag_inv: vec![0.0; nr],
             scratch: MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(
                 nr,
                 nr,
@@ -115,9 +118,13 @@ impl Factors {
                 j if j < 2 * np => Some((j - np) / 6),
                 _ => None,
             };
-            col.iter()
-                .enumerate()
-                .all(|(i, &v)| v == 0.0 || Some(i / 6) == own)
+            // zero outside the own block: two contiguous runs (no per-entry division)
+            let (before, after) = match own {
+                Some(k) => (&col[..6 * k], &col[6 * k + 6..]),
+                None => (col, &col[..0]),
+            };
+            let zero = |run: &[f64]| run.iter().fold(true, |z, &v| z & (v == 0.0));
+            zero(before) && zero(after)
         })
     }
 
@@ -179,6 +186,9 @@ impl Factors {
         if (0..nr).any(|i| self.lu[(i, i)] == 0.0 || !self.lu[(i, i)].is_finite()) {
             self.singular = true;
         }
+        for (i, d) in self.u_diag_inv.iter_mut().enumerate() {
+            *d = 1.0 / self.lu[(i, i)];
+        }
     }
 
     /// Solve N x = b in place.
@@ -218,9 +228,15 @@ impl Factors {
         // b_R − N_RP z, permuted
         let data = a.as_slice(); // column-major, n rows
         w.copy_from_slice(&b[np..]);
-        for (j, &z) in b[..np].iter().enumerate() {
-            let col = &data[j * n + np..(j + 1) * n];
-            for (wi, c) in w.iter_mut().zip(col) {
+        let rows = |j: usize| &data[j * n + np..(j + 1) * n];
+        let mut j = 0;
+        while j + 4 <= np {
+            let z = [b[j], b[j + 1], b[j + 2], b[j + 3]];
+            axpy4(&mut w, [rows(j), rows(j + 1), rows(j + 2), rows(j + 3)], z);
+            j += 4;
+        }
+        for (j, &z) in b.iter().enumerate().take(np).skip(j) {
+            for (wi, c) in w.iter_mut().zip(rows(j)) {
                 *wi -= c * z;
             }
         }
@@ -228,21 +244,75 @@ impl Factors {
         for (r, &pi) in rhs.iter_mut().zip(&self.perm) {
             *r = w[pi];
         }
-        // L (unit diagonal) then U, column by column
-        for j in 0..nr {
-            let x = rhs[j];
-            let col = &self.lu.col_as_slice(j)[j + 1..];
-            for (r, c) in rhs[j + 1..].iter_mut().zip(col) {
-                *r -= c * x;
+        // L (unit diagonal) then U, four columns at a time: the 4 × 4 diagonal block by
+        // substitution, then one pass over the rest of the vector for all four
+        let col = |j: usize| self.lu.col_as_slice(j);
+        let mut j = 0;
+        while j < nr {
+            let m = (nr - j).min(4);
+            for c in 0..m {
+                let x = rhs[j + c];
+                for r in c + 1..m {
+                    rhs[j + r] -= col(j + c)[j + r] * x;
+                }
             }
+            let (head, tail) = rhs.split_at_mut(j + m);
+            if m == 4 {
+                let x = [head[j], head[j + 1], head[j + 2], head[j + 3]];
+                let e = j + 4;
+                axpy4(
+                    tail,
+                    [
+                        &col(j)[e..],
+                        &col(j + 1)[e..],
+                        &col(j + 2)[e..],
+                        &col(j + 3)[e..],
+                    ],
+                    x,
+                );
+            } else {
+                for c in 0..m {
+                    let x = head[j + c];
+                    for (r, v) in tail.iter_mut().zip(&col(j + c)[j + m..]) {
+                        *r -= v * x;
+                    }
+                }
+            }
+            j += m;
         }
-        for j in (0..nr).rev() {
-            let col = self.lu.col_as_slice(j);
-            rhs[j] /= col[j];
-            let x = rhs[j];
-            for (r, c) in rhs[..j].iter_mut().zip(&col[..j]) {
-                *r -= c * x;
+        let mut end = nr;
+        while end > 0 {
+            let m = end.min(4);
+            let s0 = end - m;
+            for c in (0..m).rev() {
+                let cj = col(s0 + c);
+                rhs[s0 + c] *= self.u_diag_inv[s0 + c];
+                let x = rhs[s0 + c];
+                for r in 0..c {
+                    rhs[s0 + r] -= cj[s0 + r] * x;
+                }
             }
+            let (head, rest) = rhs.split_at_mut(s0);
+            if m == 4 {
+                let x = [rest[0], rest[1], rest[2], rest[3]];
+                axpy4(
+                    head,
+                    [
+                        &col(s0)[..s0],
+                        &col(s0 + 1)[..s0],
+                        &col(s0 + 2)[..s0],
+                        &col(s0 + 3)[..s0],
+                    ],
+                    x,
+                );
+            } else {
+                for (c, &x) in rest.iter().enumerate().take(m) {
+                    for (r, v) in head.iter_mut().zip(&col(s0 + c)[..s0]) {
+                        *r -= v * x;
+                    }
+                }
+            }
+            end = s0;
         }
         // x_P_k = z_k − D_k x_R(body k's velocities)
         for k in 0..self.bodies {
@@ -253,6 +323,17 @@ impl Factors {
                 *bi -= di;
             }
         }
+    }
+}
+
+/// y −= c₀x₀ + c₁x₁ + c₂x₂ + c₃x₃ over y's length: one load and store of y for four
+/// columns (the solve's inner loop; the columns are at least as long as y).
+#[inline(always)]
+fn axpy4(y: &mut [f64], c: [&[f64]; 4], x: [f64; 4]) {
+    let n = y.len();
+    let (c0, c1, c2, c3) = (&c[0][..n], &c[1][..n], &c[2][..n], &c[3][..n]);
+    for i in 0..n {
+        y[i] -= (c0[i] * x[0] + c1[i] * x[1]) + (c2[i] * x[2] + c3[i] * x[3]);
     }
 }
 

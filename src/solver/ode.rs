@@ -600,13 +600,13 @@ where
             .step()
             .map_err(|e| (solver.state().t, format!("{e}")))?;
         let t_now = solver.state().t;
-        if solver
-            .state()
-            .y
-            .clone_as_vec()
-            .iter()
-            .any(|v| !v.is_finite())
-        {
+        // the finiteness check, without allocating a copy of the state
+        buf.copy_from(solver.state().y);
+        let mut finite = true;
+        buf.for_each_batch_host([], |y, [], _| {
+            finite &= y.iter().all(|v| v.is_finite());
+        });
+        if !finite {
             return Err((t_now, "the state became non-finite".into()));
         }
         while next <= n_out && sample_time(next) <= t_now {
