@@ -3,8 +3,10 @@
 //! critical-speed search of the laden baseline (bracket from 55 m/s in 10 m/s steps,
 //! bisection to 0.25 m/s; target ≤ 5 s), on both cores (`laden_critical_speed_search`,
 //! what `raildyn stability` does) and sequentially (`…_sequential`, the former search and
-//! the study's per-case one), in one run. The whole study: `raildyn stability --study all`
-//! (docs/stability.md §4).
+//! the study's per-case one), in one run. The study: Table 4.5 (laden, three conicities,
+//! each a search) as `study_table_4_5`, and with `RAILDYN_BENCH_FULL_STUDY=1` the whole
+//! study (`raildyn stability --study all --load both`, 63 cases; target ≤ 120 s; ten
+//! samples take about 20 minutes) as `study_all`.
 
 use std::hint::black_box;
 
@@ -13,6 +15,7 @@ use raildyn::analysis::running::run;
 use raildyn::analysis::stability::{
     scenario_critical_speed, DecayCriterion, SearchSettings, HUNTING_AMPLITUDE,
 };
+use raildyn::analysis::stability_study::{self as study, Study, StudySettings};
 use raildyn::scenario;
 use raildyn::track::frame::SpeedProfile;
 
@@ -47,6 +50,32 @@ fn bench(c: &mut Criterion) {
                         .critical_speed,
                 )
             })
+        });
+    }
+    // the study as `raildyn stability --study …` runs it (cases in parallel)
+    let bases = [
+        ("tare", scenario::embedded("y25_tare_straight").unwrap()),
+        ("laden", laden.clone()),
+    ];
+    let base = |load: &str| {
+        bases
+            .iter()
+            .find(|(l, _)| *l == load)
+            .map(|(_, s)| s.clone())
+            .ok_or_else(|| format!("no load case {load}"))
+    };
+    let settings = StudySettings {
+        search: SearchSettings { start: 40.0, ..st },
+        eigen_range: (5.0, 100.0),
+    };
+    let mut studies = vec![("study_table_4_5", Study::Conicity)];
+    if std::env::var_os("RAILDYN_BENCH_FULL_STUDY").is_some() {
+        studies.push(("study_all", Study::All));
+    }
+    for (name, which) in studies {
+        let cases = study::cases(which, &["tare", "laden"]);
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(study::run_cases(&cases, &base, &settings, &|_| {}).len()))
         });
     }
     g.finish();

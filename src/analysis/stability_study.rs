@@ -3,7 +3,6 @@
 //! transient runs (or an eigenvalue analysis), run in parallel; results beside the seed's
 //! values (`docs/stability.md` §4).
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::eigen::{linear_critical_speed, FrictionTreatment};
@@ -362,6 +361,9 @@ pub struct CaseResult {
     pub runs: Vec<(f64, DecayMeasure)>,
     /// What was found when there is no critical speed, or how it was found.
     pub note: String,
+    /// Wall time of the case [s] (0 in result files written before it was recorded).
+    #[serde(default)]
+    pub wall_s: f64,
 }
 
 /// Settings of the study: the transient search (per load case, its criterion) and the
@@ -386,6 +388,7 @@ fn from_search(case: Case, r: Result<SpeedSearch, String>) -> CaseResult {
         deviation: None,
         runs: Vec::new(),
         note: String::new(),
+        wall_s: 0.0,
     };
     match r {
         Err(e) => out.note = e,
@@ -423,11 +426,16 @@ fn from_search(case: Case, r: Result<SpeedSearch, String>) -> CaseResult {
 
 /// Run one case on its load case's scenario.
 pub fn run_case(base: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
-    let s = match apply(base, &case.variant) {
-        Ok(s) => s,
-        Err(e) => return from_search(case.clone(), Err(e)),
-    };
-    let mut r = match case.method {
+    match apply(base, &case.variant) {
+        Ok(s) => run_applied(&s, case, st),
+        Err(e) => from_search(case.clone(), Err(e)),
+    }
+}
+
+/// Run one case on its scenario, the variant already applied.
+fn run_applied(s: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
+    let s = s.clone();
+    let r = match case.method {
         Method::Transient => {
             let found = scenario_critical_speed(&s, &st.search, false, &|_, _| {})
                 .map_err(|e| e.to_string());
@@ -477,6 +485,13 @@ pub fn run_case(base: &Scenario, case: &Case, st: &StudySettings) -> CaseResult 
             out
         }
     };
+    with_case(r, case)
+}
+
+/// `r` as the result of `case` (a case sharing its scenario): the case and its
+/// deviation from the seed.
+fn with_case(mut r: CaseResult, case: &Case) -> CaseResult {
+    r.case = case.clone();
     r.deviation = match (r.critical_speed_m_s, r.case.seed_m_s) {
         (Some(v), Some(seed)) => Some((v - seed) / seed),
         _ => None,
@@ -484,24 +499,138 @@ pub fn run_case(base: &Scenario, case: &Case, st: &StudySettings) -> CaseResult 
     r
 }
 
-/// Run every case in parallel (rayon); `base(load)` gives a load case's scenario and
-/// `done` is called after each case (from any thread).
+/// A 128-bit fingerprint of what a case computes: its method, the system its runs
+/// integrate (the vehicle as assembled on the track with the scenario's contact, impulse
+/// and field) and the scenario's other inputs (track, irregularities, start, speed,
+/// duration, integrator, sampling), from their whole `Debug` text, which prints every
+/// field, hashed as it is written. Names and sources, which change no figure, are left
+/// out, so a variant that sets a value to what the model already had (the tables'
+/// μ = 0.4, χ = 3.5e6 rows, λ = 0.2) matches the baseline. `None` when the system does
+/// not build (the case then runs, and reports the error itself).
+fn fingerprint(method: Method, s: &Scenario) -> Option<u128> {
+    use std::hash::Hasher;
+    struct Feed([std::collections::hash_map::DefaultHasher; 2]);
+    impl std::fmt::Write for Feed {
+        fn write_str(&mut self, text: &str) -> std::fmt::Result {
+            self.0[0].write(text.as_bytes());
+            self.0[1].write(text.as_bytes());
+            Ok(())
+        }
+    }
+    let built = super::running::build(s).ok()?;
+    let mut feed = Feed([Default::default(), Default::default()]);
+    feed.0[1].write_u64(0x9e37_79b9_7f4a_7c15); // a second, independent stream
+    std::fmt::write(
+        &mut feed,
+        format_args!(
+            "{method:?}{built:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}",
+            s.geometry,
+            s.irregularities,
+            s.start,
+            s.speed,
+            s.duration,
+            s.contact,
+            s.impulse,
+            s.lateral_acceleration,
+            s.ode,
+            s.sample_interval
+        ),
+    )
+    .ok()?;
+    Some((u128::from(feed.0[0].finish()) << 64) | u128::from(feed.0[1].finish()))
+}
+
+/// Expected cost rank of a case, most expensive first: a ramp-down is one run of some
+/// 200 s simulated, a transient search about ten runs of 8 s, an eigenvalue search a
+/// few settling runs of 1 s.
+fn cost_rank(c: &Case) -> u8 {
+    match c.method {
+        Method::RampDown => 0,
+        Method::Transient => 1,
+        Method::EigenRemoved | Method::EigenViscous => 2,
+    }
+}
+
+/// Run every case in parallel on rayon's threads; `base(load)` gives a load case's
+/// scenario and `done` is called after each case (from any thread). A case whose method
+/// and scenario equal an earlier one's (the baseline appears in five tables) is not run
+/// again: it gets that case's result, noted. The threads take the cases from one queue,
+/// most expensive first (longest-processing-time-first: the long ramp-down runs do not
+/// start last and leave one core idle at the end); the results are in case order.
 pub fn run_cases(
     cases: &[Case],
     base: &(dyn Fn(&str) -> Result<Scenario, String> + Sync),
     st: &StudySettings,
     done: &(dyn Fn(&CaseResult) + Sync),
 ) -> Vec<CaseResult> {
-    cases
-        .par_iter()
-        .map(|c| {
-            let r = match base(&c.load) {
-                Ok(s) => run_case(&s, c, st),
-                Err(e) => from_search(c.clone(), Err(e)),
-            };
-            done(&r);
-            r
-        })
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Mutex;
+    let scenarios: Vec<Result<Scenario, String>> = cases
+        .iter()
+        .map(|c| base(&c.load).and_then(|s| apply(&s, &c.variant)))
+        .collect();
+    // same_as[k]: the first case with case k's fingerprint
+    let mut first: std::collections::BTreeMap<u128, usize> = Default::default();
+    let same_as: Vec<usize> = scenarios
+        .iter()
+        .zip(cases)
+        .enumerate()
+        .map(
+            |(k, (s, c))| match s.as_ref().ok().and_then(|s| fingerprint(c.method, s)) {
+                Some(f) => *first.entry(f).or_insert(k),
+                None => k,
+            },
+        )
+        .collect();
+    let mut order: Vec<usize> = (0..cases.len()).filter(|&k| same_as[k] == k).collect();
+    order.sort_by_key(|&k| cost_rank(&cases[k])); // stable: case order within a rank
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<CaseResult>>> = Mutex::new(vec![None; cases.len()]);
+    let workers = rayon::current_num_threads().clamp(1, order.len().max(1));
+    rayon::scope(|scope| {
+        for _ in 0..workers {
+            scope.spawn(|_| {
+                while let Some(&k) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    let c = &cases[k];
+                    let clock = std::time::Instant::now();
+                    let mut r = match &scenarios[k] {
+                        Ok(s) => run_applied(s, c, st),
+                        Err(e) => from_search(c.clone(), Err(e.clone())),
+                    };
+                    r.wall_s = clock.elapsed().as_secs_f64();
+                    done(&r);
+                    if let Ok(mut all) = results.lock() {
+                        all[k] = Some(r);
+                    }
+                }
+            });
+        }
+    });
+    let mut all = results.into_inner().unwrap_or_else(|e| e.into_inner());
+    for k in 0..cases.len() {
+        let j = same_as[k];
+        if j != k {
+            let r = all[j].clone().map(|r| {
+                let mut r = with_case(r, &cases[k]);
+                r.note = format!(
+                    "{} (the same computation as Table {} {}, {}: run once)",
+                    r.note,
+                    cases[j].table,
+                    cases[j].load,
+                    describe(&cases[j])
+                );
+                r.wall_s = 0.0;
+                r
+            });
+            if let Some(r) = &r {
+                done(r);
+            }
+            all[k] = r;
+        }
+    }
+    all.into_iter()
+        .zip(cases)
+        .map(|(r, c)| r.unwrap_or_else(|| from_search(c.clone(), Err("not run".into()))))
         .collect()
 }
 
@@ -830,5 +959,55 @@ mod tests {
             .elements
             .iter()
             .any(|e| matches!(e.element, Element::FrictionSurface(_))));
+    }
+
+    /// Catches a study that runs one computation twice, or shares a result between cases
+    /// that differ: the baseline's duplicates (μ = 0.4 and χ = 3.5e6 set to the model's
+    /// values, no failure, a_y = 0, the 25 kN impulse, no K_y, the model's Lenoir μ) share
+    /// one fingerprint, while μ = 0.3, another impulse and the eigenvalue method differ;
+    /// a duplicate's result is the first case's, under its own case and seed deviation.
+    #[test]
+    fn identical_cases_run_once() {
+        let base = crate::scenario::embedded("y25_tare_straight").unwrap();
+        let all = cases(Study::All, &["tare"]);
+        let print = |c: &Case| fingerprint(c.method, &apply(&base, &c.variant).unwrap());
+        let baseline = print(&all[0]);
+        assert!(baseline.is_some());
+        let same: Vec<&Case> = all.iter().filter(|c| print(c) == baseline).collect();
+        let tables: Vec<&str> = same.iter().map(|c| c.table.as_str()).collect();
+        assert_eq!(tables, ["4.4", "4.6", "4.7", "fig4.3", "ky", "lenoir"]);
+        let mu03 = all
+            .iter()
+            .find(|c| c.variant.sidebearer_mu == Some(0.3))
+            .unwrap();
+        let eigen = all.iter().find(|c| c.method.is_eigen()).unwrap();
+        let peak = all
+            .iter()
+            .find(|c| c.variant.impulse_peak == Some(50e3))
+            .unwrap();
+        for c in [mu03, eigen, peak] {
+            assert_ne!(print(c), baseline, "{}", describe(c));
+        }
+        // two cases, one scenario: run once, the second gets the first's result
+        let pair = vec![all[0].clone(), same[1].clone()];
+        let st = StudySettings {
+            search: crate::analysis::stability::SearchSettings {
+                wheelset: 1,
+                duration: 0.6,
+                range: (5.0, 6.0),
+                start: 5.0,
+                step: 1.0,
+                tolerance: 0.25,
+                criterion: crate::analysis::stability::DecayCriterion::default(),
+            },
+            eigen_range: (5.0, 6.0),
+        };
+        let out = run_cases(&pair, &|_| Ok(base.clone()), &st, &|_| {});
+        assert_eq!(out.len(), 2);
+        assert_eq!(out[1].case, pair[1]);
+        assert_eq!(out[1].runs, out[0].runs);
+        assert!(out[0].wall_s > 0.0 && out[1].wall_s == 0.0);
+        assert!(out[1].note.contains("run once"), "{}", out[1].note);
+        assert_eq!(out[1].case.seed_m_s, pair[1].seed_m_s);
     }
 }
