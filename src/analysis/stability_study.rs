@@ -323,6 +323,13 @@ pub fn apply(base: &Scenario, v: &Variant) -> Result<Scenario, String> {
     s.vehicle.system = crate::model::validate::assemble(&s.vehicle.spec, &s.vehicle.source)
         .map_err(|e| e.to_string())?;
     if let Some(c) = v.conicity {
+        if s.contact.level.as_deref() == Some("profile") {
+            return Err(format!(
+                "equivalent conicity λ = {c} is a parameter of the linear and conicity levels; \
+                 on the profile level the wheel and rail profiles set it (Table 4.5 needs other \
+                 profiles there)"
+            ));
+        }
         s.contact.conicity = Some(c);
     }
     if let Some(a) = v.lateral_acceleration {
@@ -929,6 +936,11 @@ mod tests {
             _ => true,
         }));
         assert_eq!(s.contact.conicity, Some(0.35));
+        // on the profile level λ is the profiles' and cannot be set
+        let mut profile = base.clone();
+        profile.contact.level = Some("profile".into());
+        let e = apply(&profile, &v).unwrap_err();
+        assert!(e.contains("profile level"), "{e}");
         // K_y: the four sidebearer surfaces become friction springs with their μ, χ
         let k = apply(
             &base,
