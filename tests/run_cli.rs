@@ -483,6 +483,14 @@ fn stability_brackets_the_critical_speed() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--range"));
+    for r in ["0", "-1", "NaN", "11"] {
+        let bad = raildyn()
+            .args(["stability", "--resolution", r])
+            .output()
+            .unwrap();
+        assert_eq!(bad.status.code(), Some(2), "--resolution {r}");
+        assert!(stderr(&bad).contains("--resolution"), "{}", stderr(&bad));
+    }
 }
 
 /// Catches `--method` or `--load both` ignored or misreported: the eigenvalue method for

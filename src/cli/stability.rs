@@ -49,6 +49,14 @@ pub struct Args {
     /// First speed and bracketing step [m/s].
     #[arg(long, num_args = 2, value_names = ["V_START", "STEP"], default_values_t = [40.0, 10.0], allow_negative_numbers = true)]
     pub start: Vec<f64>,
+    /// Bisection resolution: the search stops when the bracket is this narrow [m/s].
+    #[arg(
+        long,
+        value_name = "M_S",
+        default_value_t = 0.25,
+        allow_negative_numbers = true
+    )]
+    pub resolution: f64,
     /// Stability criterion of the transient runs.
     #[arg(long, value_enum, default_value = "hunting")]
     pub criterion: CriterionArg,
@@ -278,6 +286,14 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
         )
         .into());
     }
+    if !(a.resolution.is_finite() && (0.01..=10.0).contains(&a.resolution)) {
+        return Err(InputError::new(
+            CLI,
+            "--resolution",
+            format!("must be in [0.01, 10] m/s, got {}", a.resolution),
+        )
+        .into());
+    }
     let search_settings = |s: &crate::scenario::Scenario| -> Result<SearchSettings> {
         Ok(SearchSettings {
             wheelset: s.impulse.as_ref().map(|i| i.wheelset).unwrap_or(1),
@@ -285,7 +301,7 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
             range: (lo, hi),
             start: v0,
             step,
-            tolerance: 0.25,
+            tolerance: a.resolution,
             criterion: criterion(&a)?,
         })
     };
