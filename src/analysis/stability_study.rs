@@ -441,10 +441,9 @@ pub fn run_case(base: &Scenario, case: &Case, st: &StudySettings) -> CaseResult 
 
 /// Run one case on its scenario, the variant already applied.
 fn run_applied(s: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
-    let s = s.clone();
     let r = match case.method {
         Method::Transient => {
-            let found = scenario_critical_speed(&s, &st.search, false, &|_, _| {})
+            let found = scenario_critical_speed(s, &st.search, false, &|_, _| {})
                 .map_err(|e| e.to_string());
             from_search(case.clone(), found)
         }
@@ -456,7 +455,7 @@ fn run_applied(s: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
                 .hunting_amplitude
                 .unwrap_or(super::stability::HUNTING_AMPLITUDE);
             match super::stability::ramp_down(
-                &s,
+                s,
                 st.search.wheelset,
                 st.search.range.1,
                 st.search.range.0,
@@ -481,7 +480,7 @@ fn run_applied(s: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
                 FrictionTreatment::Viscous
             };
             let mut out = from_search(case.clone(), Err(String::new()));
-            match linear_critical_speed(&s, friction, st.eigen_range.0, st.eigen_range.1) {
+            match linear_critical_speed(s, friction, st.eigen_range.0, st.eigen_range.1) {
                 Ok(c) => {
                     out.critical_speed_m_s = c.speed_m_s;
                     out.frequency_hz = c.frequency_hz;
