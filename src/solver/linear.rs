@@ -245,7 +245,8 @@ impl Factors {
             *r = w[pi];
         }
         // L (unit diagonal) then U, four columns at a time: the 4 × 4 diagonal block by
-        // substitution, then one pass over the rest of the vector for all four
+        // substitution, then one pass over the rest of the vector for all four. A block
+        // shorter than four is the last one of its sweep, with nothing beyond it.
         let col = |j: usize| self.lu.col_as_slice(j);
         let mut j = 0;
         while j < nr {
@@ -256,27 +257,17 @@ impl Factors {
                     rhs[j + r] -= col(j + c)[j + r] * x;
                 }
             }
-            let (head, tail) = rhs.split_at_mut(j + m);
             if m == 4 {
+                let (head, tail) = rhs.split_at_mut(j + 4);
                 let x = [head[j], head[j + 1], head[j + 2], head[j + 3]];
                 let e = j + 4;
-                axpy4(
-                    tail,
-                    [
-                        &col(j)[e..],
-                        &col(j + 1)[e..],
-                        &col(j + 2)[e..],
-                        &col(j + 3)[e..],
-                    ],
-                    x,
-                );
-            } else {
-                for c in 0..m {
-                    let x = head[j + c];
-                    for (r, v) in tail.iter_mut().zip(&col(j + c)[j + m..]) {
-                        *r -= v * x;
-                    }
-                }
+                let c = [
+                    &col(j)[e..],
+                    &col(j + 1)[e..],
+                    &col(j + 2)[e..],
+                    &col(j + 3)[e..],
+                ];
+                axpy4(tail, c, x);
             }
             j += m;
         }
@@ -292,25 +283,16 @@ impl Factors {
                     rhs[s0 + r] -= cj[s0 + r] * x;
                 }
             }
-            let (head, rest) = rhs.split_at_mut(s0);
             if m == 4 {
+                let (head, rest) = rhs.split_at_mut(s0);
                 let x = [rest[0], rest[1], rest[2], rest[3]];
-                axpy4(
-                    head,
-                    [
-                        &col(s0)[..s0],
-                        &col(s0 + 1)[..s0],
-                        &col(s0 + 2)[..s0],
-                        &col(s0 + 3)[..s0],
-                    ],
-                    x,
-                );
-            } else {
-                for (c, &x) in rest.iter().enumerate().take(m) {
-                    for (r, v) in head.iter_mut().zip(&col(s0 + c)[..s0]) {
-                        *r -= v * x;
-                    }
-                }
+                let c = [
+                    &col(s0)[..s0],
+                    &col(s0 + 1)[..s0],
+                    &col(s0 + 2)[..s0],
+                    &col(s0 + 3)[..s0],
+                ];
+                axpy4(head, c, x);
             }
             end = s0;
         }
