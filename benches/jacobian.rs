@@ -14,7 +14,7 @@ use raildyn::elements::{BumpStop, Bushing, Element, FrictionSurface, NormalLoad,
 use raildyn::friction::FrictionLaw;
 use raildyn::math::Vec3;
 use raildyn::motion::TimeFunction;
-use raildyn::solver::jacobian::dense_forward_difference;
+use raildyn::solver::jacobian::dense_difference;
 use raildyn::solver::{
     integrate, Differences, Jacobian, JacobianScheme, LinearSolver, OdeSettings,
 };
@@ -135,7 +135,7 @@ fn bench_jacobian(c: &mut Criterion) {
             b.iter(|| jac.evaluate(0.0, &y, None, Differences::Forward))
         });
         g.bench_function(format!("{name}/dense_fd"), |b| {
-            b.iter(|| dense_forward_difference(&sys, 0.0, &y))
+            b.iter(|| dense_difference(&sys, 0.0, &y, Differences::Forward))
         });
         // The cost in right-hand sides from interleaved rounds (min of each over 40
         // rounds of 50 calls), so that a neighbour's load on the machine, which moves

@@ -67,7 +67,7 @@ fn eigen_critical_speed_matches_routh_hurwitz() {
 /// right-hand side, to 1e-6 of |λ| + 1e-3.
 #[test]
 fn wagon_modes_from_the_shared_jacobian_match_dense_differences() {
-    use raildyn::solver::jacobian::dense_central_difference;
+    use raildyn::solver::jacobian::{dense_difference, Differences};
     let mut s = raildyn::scenario::embedded("y25_tare_straight").unwrap();
     s.impulse = None;
     s.speed = SpeedProfile::Constant { speed: 30.0 };
@@ -76,7 +76,7 @@ fn wagon_modes_from_the_shared_jacobian_match_dense_differences() {
         raildyn::analysis::track_statics::equilibrium_on_track(&sys, &StaticSettings::default())
             .unwrap();
     let shared = modes(&sys, &linearise(&sys, 0.0, &y)).unwrap();
-    let dense = modes(&sys, &dense_central_difference(&sys, 0.0, &y)).unwrap();
+    let dense = modes(&sys, &dense_difference(&sys, 0.0, &y, Differences::Central)).unwrap();
     assert!(shared.len() >= 10);
     for (a, b) in shared.iter().zip(&dense).take(10) {
         let size = a.real.hypot(a.imag);

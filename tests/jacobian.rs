@@ -3,7 +3,7 @@
 
 use raildyn::analysis::statics::{static_loads, RigSystem};
 use raildyn::motion::TimeFunction;
-use raildyn::solver::jacobian::{dense_central_difference, dense_forward_difference};
+use raildyn::solver::jacobian::dense_difference;
 use raildyn::solver::{Differences, Jacobian};
 use raildyn::system::System;
 use raildyn::track::RigSettings;
@@ -58,10 +58,10 @@ fn check(sys: &System) -> f64 {
 fn check_within(sys: &System, one_sided: bool) -> f64 {
     let y = state(sys);
     let t = 0.01;
-    let structure = dense_forward_difference(sys, t, &y);
+    let structure = dense_difference(sys, t, &y, Differences::Forward);
     // the dense central-difference Jacobian: its truncation error is far below that of
     // either forward-difference scheme
-    let reference = dense_central_difference(sys, t, &y);
+    let reference = dense_difference(sys, t, &y, Differences::Central);
     let n = sys.n_states();
     let mut worst: f64 = 0.0;
     for (scheme, tol) in [(Differences::Forward, 1e-5), (Differences::Central, 1e-7)] {

@@ -362,10 +362,6 @@ impl Channels {
             let c = ws.bodies[ch.probed].position;
             ch.base = channel_load(&ch.elements, &ws.outputs, &c);
         }
-        let rel = match scheme {
-            Differences::Forward => f64::EPSILON.sqrt(),
-            Differences::Central => 1e-7,
-        };
         y_pert.copy_from_slice(y);
         for class in &mut self.classes {
             class.sub.update_kinematics(t, y, &mut class.ws);
@@ -379,7 +375,7 @@ impl Channels {
                 };
                 for &b in &class.bodies {
                     let j = column(nb, b, slot);
-                    y_pert[j] = y[j] + rel * y[j].abs().max(1.0);
+                    y_pert[j] = scheme.perturbed(y[j]);
                 }
                 class.probe(t, y_pert, how);
                 evals += 1;

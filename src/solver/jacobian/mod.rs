@@ -190,6 +190,19 @@ pub enum Differences {
     Central,
 }
 
+impl Differences {
+    /// The perturbed value y + h with h = √ε·max(|y|, 1) (forward) or 1e-7·max(|y|, 1)
+    /// (central); the step actually taken is its (exactly representable) difference to y.
+    #[inline]
+    pub fn perturbed(self, y: f64) -> f64 {
+        let rel = match self {
+            Differences::Forward => f64::EPSILON.sqrt(),
+            Differences::Central => 1e-7,
+        };
+        y + rel * y.abs().max(1.0)
+    }
+}
+
 /// One evaluation: columns perturbed together (disjoint row sets).
 type Probe = Vec<usize>;
 
@@ -335,14 +348,10 @@ impl<'a> Jacobian<'a> {
                 }
             }
         }
-        let rel = match scheme {
-            Differences::Forward => f64::EPSILON.sqrt(),
-            Differences::Central => 1e-7,
-        };
         for probe in probes.iter() {
             self.y_pert.copy_from_slice(y);
             for &j in probe {
-                let yp = y[j] + rel * y[j].abs().max(1.0);
+                let yp = scheme.perturbed(y[j]);
                 // the step actually taken (exactly representable difference)
                 self.steps[j] = yp - y[j];
                 self.y_pert[j] = yp;
@@ -392,46 +401,35 @@ fn greedy_probes(pattern: &Pattern, wanted: &BTreeSet<usize>) -> Vec<Probe> {
     probes.into_iter().map(|(p, _)| p).collect()
 }
 
-/// The dense forward-difference Jacobian, one whole right-hand side per column (the
-/// reference the sparse evaluator is tested against, and the old integrator's scheme).
-pub fn dense_forward_difference(system: &System, t: f64, y: &[f64]) -> DMatrix<f64> {
+/// The dense finite-difference Jacobian: one whole right-hand side per column (forward,
+/// plus one at y) or two (central), with the steps of [`Differences::perturbed`]. The
+/// reference the sparse evaluator is tested against (central: truncation error O(h²),
+/// below either forward scheme's O(h)); forward is also the old integrator's scheme.
+pub fn dense_difference(system: &System, t: f64, y: &[f64], scheme: Differences) -> DMatrix<f64> {
     let n = system.n_states();
     let mut ws = Workspace::new(system);
-    let mut f0 = vec![0.0; n];
-    let mut f = vec![0.0; n];
-    let mut yp = y.to_vec();
-    system.rhs_into(t, y, &mut ws, &mut f0);
-    let mut m = DMatrix::zeros(n, n);
-    for j in 0..n {
-        let h = (y[j] + f64::EPSILON.sqrt() * y[j].abs().max(1.0)) - y[j];
-        yp[j] = y[j] + h;
-        system.rhs_into(t, &yp, &mut ws, &mut f);
-        yp[j] = y[j];
-        for i in 0..n {
-            m[(i, j)] = (f[i] - f0[i]) / h;
-        }
+    // forward: f_minus holds f(y) throughout
+    let (mut f_plus, mut f_minus) = (vec![0.0; n], vec![0.0; n]);
+    if scheme == Differences::Forward {
+        system.rhs_into(t, y, &mut ws, &mut f_minus);
     }
-    m
-}
-
-/// The dense central-difference Jacobian, two whole right-hand sides per column, steps
-/// 1e-7·max(1, |y_j|) (the reference the sparse evaluator's central scheme is tested
-/// against: its truncation error is O(h²), below the forward schemes' O(h)).
-pub fn dense_central_difference(system: &System, t: f64, y: &[f64]) -> DMatrix<f64> {
-    let n = system.n_states();
-    let mut ws = Workspace::new(system);
-    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
     let mut yp = y.to_vec();
     let mut m = DMatrix::zeros(n, n);
     for j in 0..n {
-        let h = (y[j] + 1e-7 * y[j].abs().max(1.0)) - y[j];
+        let h = scheme.perturbed(y[j]) - y[j];
         yp[j] = y[j] + h;
-        system.rhs_into(t, &yp, &mut ws, &mut fp);
-        yp[j] = y[j] - h;
-        system.rhs_into(t, &yp, &mut ws, &mut fm);
+        system.rhs_into(t, &yp, &mut ws, &mut f_plus);
+        let span = match scheme {
+            Differences::Forward => h,
+            Differences::Central => {
+                yp[j] = y[j] - h;
+                system.rhs_into(t, &yp, &mut ws, &mut f_minus);
+                2.0 * h
+            }
+        };
         yp[j] = y[j];
         for i in 0..n {
-            m[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+            m[(i, j)] = (f_plus[i] - f_minus[i]) / span;
         }
     }
     m
