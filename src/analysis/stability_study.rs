@@ -779,7 +779,7 @@ pub fn impulse_rows(results: &[CaseResult]) -> Vec<ImpulseRow> {
 }
 
 /// The linear critical speed of one load case (the JSON's `eigen` object).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct EigenSummary {
     /// Friction removed (μ = 0, the seed's "Linear" column) [m/s].
     pub critical_speed_m_s: Option<f64>,
@@ -798,12 +798,7 @@ pub fn eigen_summary(results: &[CaseResult]) -> std::collections::BTreeMap<Strin
         .iter()
         .filter(|r| r.case.variant == Variant::default() && r.case.method.is_eigen())
     {
-        let e = out.entry(r.case.load.clone()).or_insert(EigenSummary {
-            critical_speed_m_s: None,
-            frequency_hz: None,
-            viscous_critical_speed_m_s: None,
-            viscous_frequency_hz: None,
-        });
+        let e: &mut EigenSummary = out.entry(r.case.load.clone()).or_default();
         match r.case.method {
             Method::EigenRemoved => {
                 e.critical_speed_m_s = r.critical_speed_m_s;
