@@ -36,7 +36,13 @@ fn check(text: &str) {
     );
 }
 
+/// Every figure of `a` within 1 % of `b`'s.
 fn compare(a: &[(String, f64)], b: &[(String, f64)], what: &str) {
+    compare_within(a, b, what, 0.01);
+}
+
+/// Every figure of `a` within `limit` (relative) of `b`'s.
+fn compare_within(a: &[(String, f64)], b: &[(String, f64)], what: &str, limit: f64) {
     assert_eq!(a.len(), b.len());
     let mut worst = (String::new(), 0.0f64);
     for ((name, x), (_, y)) in a.iter().zip(b) {
@@ -47,7 +53,7 @@ fn compare(a: &[(String, f64)], b: &[(String, f64)], what: &str) {
     }
     eprintln!("largest change under {what}: {} {:.3e}", worst.0, worst.1);
     assert!(
-        worst.1 < 0.01,
+        worst.1 < limit,
         "{} changed by {:.2} %",
         worst.0,
         100.0 * worst.1
@@ -148,4 +154,32 @@ fn left_and_right_curves_mirror() {
             partner.max_q_n
         );
     }
+}
+
+const PROFILE: &str = "name = \"profile post-impulse\"\nvehicle = \"y25_tare\"\ntrack = \"straight\"\nspeed = 20.0\nduration = 1.0\n\
+     [contact]\nlevel = \"profile\"\nfriction = 0.3\ncreep_law = \"fastsim\"\n\
+     [impulse]\nwheelset = 1\npeak = 25000.0\nduration = 0.05\nstart = 0.1\n";
+
+/// Catches profile-level results that depend on the tolerance (issue 8 §6: the tabulated
+/// FASTSIM is checked with a tighter-tolerance run): S1002/UIC60 after the 25 kN impulse.
+#[test]
+fn profile_fastsim_run_converges() {
+    check(PROFILE);
+}
+
+/// Catches a FASTSIM table that changes the answer (issue 8 §6: a cheaper FASTSIM within
+/// 2 % of the 25 × 25 result): the profile-level run with the table (nodes on 25 × 25)
+/// gives the figures of the same run sweeping 25 × 25 at every evaluation within 2 %.
+#[test]
+fn tabulated_fastsim_gives_the_direct_sweeps_run() {
+    let direct = PROFILE.replace(
+        "creep_law = \"fastsim\"\n",
+        "creep_law = \"fastsim\"\nfastsim_table = false\nfastsim_strips = 25\n",
+    );
+    compare_within(
+        &figures(PROFILE, false),
+        &figures(&direct, false),
+        "the table instead of the direct 25 × 25 sweep",
+        0.02,
+    );
 }

@@ -143,17 +143,37 @@ const TABLE: [[[f64; 3]; 4]; 19] = [
     ],
 ];
 
-/// Kalker coefficients for semi-axes `a` (rolling) and `b` (lateral) and Poisson's ratio.
+/// Rows of Kalker's table: a/b = 0.1 … 1 in steps of 0.1, then b/a = 0.9 … 0.1.
+pub const TABLE_ROWS: usize = 19;
+
+/// Position of semi-axes `a`, `b` in Kalker's table as a fractional row index in
+/// 0 … [`TABLE_ROWS`] − 1 (clamped at a/b = 0.1 and 10), the variable the coefficients are
+/// interpolated linearly in.
 #[inline]
-pub fn kalker_coefficients(a: f64, b: f64, nu: f64) -> KalkerCoefficients {
-    // Position in the table as a fractional row index.
-    let row = if a <= b {
+pub fn table_row(a: f64, b: f64) -> f64 {
+    if a <= b {
         let g = (a / b).clamp(0.1, 1.0);
         (g - 0.1) / 0.1
     } else {
         let g = (b / a).clamp(0.1, 1.0);
         9.0 + (1.0 - g) / 0.1
-    };
+    }
+}
+
+/// The ratio a/b at fractional row `row` of Kalker's table (the inverse of [`table_row`]).
+pub fn row_aspect(row: f64) -> f64 {
+    let row = row.clamp(0.0, (TABLE_ROWS - 1) as f64);
+    if row <= 9.0 {
+        0.1 + 0.1 * row
+    } else {
+        1.0 / (1.0 - 0.1 * (row - 9.0))
+    }
+}
+
+/// Kalker coefficients for semi-axes `a` (rolling) and `b` (lateral) and Poisson's ratio.
+#[inline]
+pub fn kalker_coefficients(a: f64, b: f64, nu: f64) -> KalkerCoefficients {
+    let row = table_row(a, b);
     let i = (row.floor() as usize).min(17);
     let t = row - i as f64;
     let nu = nu.clamp(0.0, 0.5);

@@ -15,6 +15,7 @@ pub mod conicity;
 pub mod creepage;
 pub mod elliptic;
 pub mod fastsim;
+pub mod fastsim_table;
 pub mod geometry;
 pub mod geometry_table;
 pub mod geometry_table_2d;

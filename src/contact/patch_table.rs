@@ -567,6 +567,32 @@ impl ProfileContactTable {
         &self.entries[j * n..(j + 1) * n]
     }
 
+    /// The range of the Hertz semi-axis ratio a/b over every patch of every node (curvature
+    /// sums floored as in the load law): the shapes a lookup can give, up to the rare
+    /// interpolated pair whose floored ratio falls outside its nodes'. `None` without patches.
+    pub fn aspect_range(&self) -> Option<(f64, f64)> {
+        let m = Material::default();
+        let aspects = self.entries.iter().flat_map(|e| {
+            [&e.left, &e.right]
+                .into_iter()
+                .flat_map(|set| set.as_slice().iter())
+                .filter_map(|p| {
+                    let shape = HertzShape::new(
+                        p.a_sum.max(MIN_CURVATURE_SUM),
+                        p.b_sum.max(MIN_CURVATURE_SUM),
+                    )
+                    .ok()?;
+                    let c = shape.contact(1.0, &m);
+                    let r = c.a / c.b;
+                    r.is_finite().then_some(r)
+                })
+        });
+        aspects.fold(None, |acc, r| match acc {
+            None => Some((r, r)),
+            Some((lo, hi)) => Some((f64::min(lo, r), f64::max(hi, r))),
+        })
+    }
+
     /// Continuity figures of the table (see [`PatchTableDiagnostics`]).
     pub fn diagnostics(&self) -> PatchTableDiagnostics {
         self.diagnostics

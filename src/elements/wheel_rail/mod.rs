@@ -28,6 +28,7 @@ pub use spec::{WheelRailSpec, WheelRailType};
 use std::sync::Arc;
 
 use super::{ElementInput, ElementOutput, ElementSinks, ForceElement};
+use crate::contact::fastsim_table::FastsimTable;
 use crate::contact::hertz::HertzShape;
 use crate::contact::patch_table::{PatchSet, ProfileContactTable, MAX_PATCHES, MIN_CURVATURE_SUM};
 use crate::contact::spin_table::SpinMomentTable;
@@ -156,6 +157,19 @@ pub struct WheelRail {
     /// The spin moment of the cheap creep laws tabulated for `shape` (conical levels with
     /// Polach or Shen–Hedrick–Elkins and spin; `contact::spin_table`).
     pub spin_table: Option<SharedSpinTable>,
+    /// FASTSIM tabulated over the shapes this element's patches can take (`creep_law =
+    /// "fastsim"` with `fastsim_table`, the default; `contact::fastsim_table`).
+    pub fastsim_table: Option<SharedFastsimTable>,
+}
+
+/// A FASTSIM table shared by the wheelsets of one profile pair (compared by identity).
+#[derive(Debug, Clone)]
+pub struct SharedFastsimTable(pub Arc<FastsimTable>);
+
+impl PartialEq for SharedFastsimTable {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
 }
 
 /// A spin-moment table shared by the wheelsets of one shape (compared by identity).
@@ -294,9 +308,12 @@ impl WheelRail {
             CreepLaw::Model(m) => {
                 let h = p.shape.contact(n, &self.material);
                 let e = ContactEllipse { a: h.a, b: h.b };
-                match &self.spin_table {
-                    Some(t) => m.forces_tabulated(e, n, c, self.friction, &self.material, &t.0),
-                    None => m.forces(e, n, c, self.friction, &self.material),
+                match (&self.fastsim_table, &self.spin_table) {
+                    (Some(t), _) => t.0.forces(e, n, c, self.friction, &self.material),
+                    (None, Some(t)) => {
+                        m.forces_tabulated(e, n, c, self.friction, &self.material, &t.0)
+                    }
+                    (None, None) => m.forces(e, n, c, self.friction, &self.material),
                 }
             }
         };

@@ -2,10 +2,11 @@
 
 use super::profile::{table, ProfileSpec};
 use super::{
-    ConicalGeometry, CreepLaw, FlangeStop, Geometry, NormalLaw, SharedSpinTable, SharedTable,
-    WheelRail, SIGNALS,
+    ConicalGeometry, CreepLaw, FlangeStop, Geometry, NormalLaw, SharedFastsimTable,
+    SharedSpinTable, SharedTable, WheelRail, SIGNALS,
 };
 use crate::contact::fastsim::{FastsimGrid, TractionBound};
+use crate::contact::fastsim_table::FastsimTable;
 use crate::contact::hertz::HertzShape;
 use crate::contact::patch_table::MAX_NODES;
 use crate::contact::saturation::PolachParams;
@@ -60,8 +61,11 @@ crate::element_spec!(
         /// Creep law: `linear`, `polach`, `she` or `fastsim` (default: linear for the linear
         /// level, polach otherwise).
         creep_law: String,
-        /// FASTSIM strips across the ellipse (default 12).
+        /// FASTSIM strips across the ellipse (default 25 tabulated, 12 direct).
         fastsim_strips: f64,
+        /// FASTSIM tabulated over shape and normalised creepages (default true;
+        /// `contact::fastsim_table`), or swept at every evaluation (false).
+        fastsim_table: bool,
         /// Flangeway clearance [m] (conicity level; default 0.005).
         flange_clearance: f64,
         /// Flange stop stiffness [N/m] (default 1e8).
@@ -268,6 +272,19 @@ impl ElementSpec for WheelRailSpec {
             .creep_law
             .clone()
             .unwrap_or_else(|| default_law.to_string());
+        if law_name != "fastsim" {
+            for (field, given) in [
+                ("fastsim_strips", p.fastsim_strips.is_some()),
+                ("fastsim_table", p.fastsim_table.is_some()),
+            ] {
+                if given {
+                    cx.err(
+                        field,
+                        format!("used by the `fastsim` creep law only, not `{law_name}`"),
+                    );
+                }
+            }
+        }
         let fs = [p.f11, p.f22, p.f23, p.f33];
         let given = fs.iter().filter(|f| f.is_some()).count();
         let creep = if given == 4 && law_name == "linear" {
@@ -303,7 +320,19 @@ impl ElementSpec for WheelRailSpec {
                 "polach" => TangentialModel::Polach(PolachParams::default()),
                 "she" => TangentialModel::ShenHedrickElkins,
                 "fastsim" => {
-                    let strips = cx.or("fastsim_strips", p.fastsim_strips, 12.0, Quantity::Factor);
+                    // the table's nodes default to the converged 25 × 25 grid; a direct sweep
+                    // at every evaluation to 12 × 12 (2.8 % of μN from 25 × 25 at worst)
+                    let default = if p.fastsim_table.unwrap_or(true) {
+                        25.0
+                    } else {
+                        12.0
+                    };
+                    let strips = cx.or(
+                        "fastsim_strips",
+                        p.fastsim_strips,
+                        default,
+                        Quantity::Factor,
+                    );
                     if !(2.0..=100.0).contains(&strips) || strips.fract() != 0.0 {
                         cx.err(
                             "fastsim_strips",
@@ -373,6 +402,24 @@ impl ElementSpec for WheelRailSpec {
                     material.poisson_ratio,
                 ))
             });
+        let fastsim_table = match creep {
+            CreepLaw::Model(TangentialModel::Fastsim { bound, grid })
+                if p.fastsim_table.unwrap_or(true) =>
+            {
+                // the shapes the patches can take: the profile table's range, or the one
+                // shape of the conical levels
+                let aspects = match &geometry {
+                    Geometry::Profile(t) => t.0.aspect_range(),
+                    Geometry::Conical(_) => {
+                        (unit.a > 0.0 && unit.b > 0.0).then(|| (unit.a / unit.b, unit.a / unit.b))
+                    }
+                };
+                aspects.map(|r| {
+                    SharedFastsimTable(FastsimTable::shared(bound, material.poisson_ratio, grid, r))
+                })
+            }
+            _ => None,
+        };
         Some(crate::elements::Element::WheelRail(WheelRail {
             rolling_radius: r0,
             spin_radius,
@@ -395,6 +442,7 @@ impl ElementSpec for WheelRailSpec {
             ),
             spin_inertia: cx.or("spin_inertia", p.spin_inertia, 0.0, Quantity::Inertia),
             spin_table,
+            fastsim_table,
         }))
     }
 }
@@ -406,6 +454,13 @@ mod tests {
     use crate::elements::Element;
 
     fn build(text: &str) -> WheelRail {
+        let (w, errors) = try_build(text);
+        assert!(errors.is_empty(), "{errors:?}");
+        w.expect("a wheel–rail element")
+    }
+
+    /// The element (if built) and the field names of the errors.
+    fn try_build(text: &str) -> (Option<WheelRail>, Vec<String>) {
         let p: WheelRailType = toml::from_str(text).unwrap();
         let dir = ElementDirectory::new();
         let mut errors = Vec::new();
@@ -419,11 +474,11 @@ mod tests {
             errors: &mut errors,
         };
         let e = WheelRailSpec::build(&p, &mut cx);
-        assert!(errors.is_empty(), "{errors:?}");
-        match e {
-            Some(Element::WheelRail(w)) => w,
-            _ => panic!("not a wheel–rail element"),
-        }
+        let w = match e {
+            Some(Element::WheelRail(w)) => Some(w),
+            _ => None,
+        };
+        (w, errors.iter().map(|e| e.field.clone()).collect())
     }
 
     /// Catches the spin-moment table not reaching the element (or reaching one it does not
@@ -450,5 +505,32 @@ mod tests {
         }
         let linear = "level = \"linear\"\nrolling_radius = 0.46\ncontact_half_spacing = 0.75\nconicity = 0.2\n";
         assert!(build(linear).spin_table.is_none());
+    }
+
+    /// Catches the FASTSIM table not reaching the element, or its keys accepted where they
+    /// do nothing: FASTSIM gets a table (nodes on 25 × 25) unless `fastsim_table = false`
+    /// (then a direct 12 × 12 sweep by default); the keys with another law are errors.
+    #[test]
+    fn fastsim_gets_its_table_unless_asked_not_to() {
+        let base = "level = \"conicity\"\nrolling_radius = 0.46\ncontact_half_spacing = 0.75\nconicity = 0.2\nfriction = 0.3\n";
+        let w = build(&format!("{base}creep_law = \"fastsim\"\n"));
+        let t = w.fastsim_table.as_ref().expect("a table").0.clone();
+        assert_eq!(t.grid(), FastsimGrid { nx: 25, ny: 25 });
+        let h = w.shape.contact(3e4, &w.material);
+        let e = crate::contact::tangential::ContactEllipse { a: h.a, b: h.b };
+        assert!(t.covers(e, &w.material));
+        let w = build(&format!(
+            "{base}creep_law = \"fastsim\"\nfastsim_table = false\n"
+        ));
+        assert!(w.fastsim_table.is_none());
+        assert!(matches!(
+            w.creep,
+            CreepLaw::Model(TangentialModel::Fastsim { grid, .. }) if grid.nx == 12
+        ));
+        for key in ["fastsim_table = true", "fastsim_strips = 10"] {
+            let (_, errors) = try_build(&format!("{base}creep_law = \"polach\"\n{key}\n"));
+            let field = key.split(' ').next().unwrap();
+            assert_eq!(errors, vec![format!("wheel_rail[0].{field}")], "{key}");
+        }
     }
 }
