@@ -7,6 +7,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use raildyn::contact::creepage::{creepages, ContactFrame};
 use raildyn::contact::fastsim::{fastsim, FastsimGrid, TractionBound};
+use raildyn::contact::fastsim_table::{FastsimTable, DEFAULT_CELLS};
 use raildyn::contact::geometry::{GeometryOptions, Side, WheelRailPair};
 use raildyn::contact::geometry_table::ContactGeometryTable;
 use raildyn::contact::geometry_table_2d::GeometryTable2d;
@@ -187,6 +188,39 @@ fn tangential(c: &mut Criterion) {
             )
         })
     });
+    // the profile level's FASTSIM: the direct sweep it used (12 × 12) against the table of
+    // the 25 × 25 sweep (contact::fastsim_table), and one shape slab of its build
+    c.bench_function("fastsim_elliptic_12x12", |b| {
+        b.iter(|| {
+            fastsim(
+                black_box(e),
+                n,
+                black_box(cr),
+                mu,
+                &m,
+                TractionBound::Elliptic,
+                FastsimGrid { nx: 12, ny: 12 },
+            )
+        })
+    });
+    let full = FastsimTable::shared(TractionBound::Elliptic, m.poisson_ratio, grid, (0.1, 10.0));
+    c.bench_function("fastsim_table_elliptic_25x25", |b| {
+        b.iter(|| full.forces(black_box(e), n, black_box(cr), mu, &m))
+    });
+    let mut slab = c.benchmark_group("fastsim_table_build");
+    slab.sample_size(10);
+    slab.bench_function("one_shape_25x25", |b| {
+        b.iter(|| {
+            FastsimTable::new(
+                TractionBound::Elliptic,
+                m.poisson_ratio,
+                grid,
+                black_box((1.5, 1.5)),
+                DEFAULT_CELLS,
+            )
+        })
+    });
+    slab.finish();
     c.bench_function("linear_kalker", |b| {
         b.iter(|| linear_creep_forces(black_box(e), black_box(cr), &m))
     });
