@@ -76,6 +76,9 @@ pub struct DecayMeasure {
     pub peak_amplitude_m: f64,
     /// Largest |y − ȳ| over the last 10 % of the distance [m].
     pub final_amplitude_m: f64,
+    /// The final amplitude over the largest |y − ȳ| of the 10 % of the distance before it:
+    /// above 1 the oscillation was still growing when the run ended (NaN: not measured).
+    pub final_growth: f64,
     /// Mean offset ȳ of the later half of the record [m].
     pub offset_m: f64,
     /// Decay rate δ of the half-cycle peaks over the later half [1/m] (NaN: too few peaks).
@@ -121,6 +124,7 @@ pub fn decay_measure(
         return DecayMeasure {
             peak_amplitude_m: nan,
             final_amplitude_m: nan,
+            final_growth: nan,
             offset_m: nan,
             decay_rate_per_m: nan,
             frequency_hz: nan,
@@ -134,11 +138,17 @@ pub fn decay_measure(
     let offset = y[n / 2..n].iter().sum::<f64>() / (n - n / 2) as f64;
     let y: Vec<f64> = y[..n].iter().map(|v| v - offset).collect();
     let s_last = s[n - 1] - 0.1 * (s[n - 1] - s[0]);
-    let last = y[..n]
-        .iter()
-        .zip(&s[..n])
-        .filter(|(_, sv)| **sv >= s_last)
-        .fold(0.0f64, |a, (v, _)| a.max(v.abs()));
+    let s_before = s[n - 1] - 0.2 * (s[n - 1] - s[0]);
+    let window_max = |lo: f64, hi: f64| {
+        y[..n]
+            .iter()
+            .zip(&s[..n])
+            .filter(|(_, sv)| **sv >= lo && **sv < hi)
+            .fold(0.0f64, |a, (v, _)| a.max(v.abs()))
+    };
+    let last = window_max(s_last, f64::INFINITY);
+    let before = window_max(s_before, s_last);
+    let growth = if before > 0.0 { last / before } else { nan };
     // zero crossings (linear interpolation) and half-cycle peaks between them
     let mut crossings: Vec<(f64, f64)> = Vec::new();
     let mut peaks: Vec<(f64, f64)> = Vec::new();
@@ -195,6 +205,7 @@ pub fn decay_measure(
     DecayMeasure {
         peak_amplitude_m: peak,
         final_amplitude_m: last,
+        final_growth: growth,
         decay_rate_per_m: decay,
         frequency_hz: freq,
         wavelength_m: wl,
@@ -202,6 +213,21 @@ pub fn decay_measure(
         offset_m: offset,
         sum_y_rms_n: nan,
         sum_y_rms_limit_n: nan,
+    }
+}
+
+/// Share of the hunting amplitude above which a stable run that ends still growing
+/// ([`DecayMeasure::final_growth`] > 1) is a provisional verdict.
+pub const PROVISIONAL_SHARE: f64 = 0.75;
+
+impl DecayMeasure {
+    /// True when this stable verdict under the hunting criterion at `amplitude` may be the
+    /// run's length rather than the vehicle: the final amplitude is at least
+    /// [`PROVISIONAL_SHARE`] of it and still growing (a longer run may reach it).
+    pub fn provisional(&self, amplitude: f64) -> bool {
+        self.stable
+            && self.final_amplitude_m >= PROVISIONAL_SHARE * amplitude
+            && self.final_growth > 1.0
     }
 }
 
@@ -467,6 +493,7 @@ pub fn scenario_critical_speed(
                 let m = DecayMeasure {
                     peak_amplitude_m: f64::INFINITY,
                     final_amplitude_m: f64::INFINITY,
+                    final_growth: f64::NAN,
                     offset_m: f64::NAN,
                     decay_rate_per_m: f64::INFINITY,
                     frequency_hz: f64::NAN,
@@ -699,5 +726,51 @@ mod tests {
             checked += 1;
         }
         assert!(checked > 0, "no speculative run was unneeded");
+    }
+
+    /// Catches a growth ratio that does not see the trend, or a provisional flag on a
+    /// settled run: sinusoids whose envelope grows, decays or holds over the run give a
+    /// final growth above 1, below 1 and 1; only a stable growing run near the hunting
+    /// amplitude is provisional.
+    #[test]
+    fn final_growth_and_provisional_verdicts() {
+        let n = 4000;
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * 2e-3).collect();
+        let s: Vec<f64> = t.iter().map(|t| 50.0 * t).collect();
+        let signal = |rate: f64, a0: f64| -> Vec<f64> {
+            t.iter()
+                .map(|t| a0 * (rate * t).exp() * (2.0 * std::f64::consts::PI * 5.0 * t).sin())
+                .collect()
+        };
+        let c = DecayCriterion::hunting(HUNTING_AMPLITUDE);
+        let growing = decay_measure(&t, &s, &signal(0.05, 2.5e-3), 0.0, &c);
+        let decaying = decay_measure(&t, &s, &signal(-0.05, 5e-3), 0.0, &c);
+        let settled = decay_measure(&t, &s, &signal(0.0, 3.5e-3), 0.0, &c);
+        // over 0.8 s between the windows' peaks: e^{±0.04}
+        let g = 0.04f64.exp();
+        assert!(
+            (growing.final_growth - g).abs() < 2e-3,
+            "{}",
+            growing.final_growth
+        );
+        assert!(
+            (decaying.final_growth - 1.0 / g).abs() < 2e-3,
+            "{}",
+            decaying.final_growth
+        );
+        assert!(
+            (settled.final_growth - 1.0).abs() < 1e-3,
+            "{}",
+            settled.final_growth
+        );
+        // 2.5 mm·e^{0.4} ≈ 3.7 mm at the end: stable, growing, above 75 % of 4 mm
+        assert!(growing.stable && growing.provisional(HUNTING_AMPLITUDE));
+        assert!(!settled.provisional(HUNTING_AMPLITUDE), "settled at 3.5 mm");
+        assert!(!decaying.provisional(HUNTING_AMPLITUDE));
+        let small = decay_measure(&t, &s, &signal(0.05, 1e-3), 0.0, &c);
+        assert!(
+            small.stable && !small.provisional(HUNTING_AMPLITUDE),
+            "1.5 mm growing"
+        );
     }
 }

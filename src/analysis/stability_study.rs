@@ -431,6 +431,23 @@ fn from_search(case: Case, r: Result<SpeedSearch, String>) -> CaseResult {
     out
 }
 
+/// The note for a search with a provisional stable run at or below the bracket
+/// ([`DecayMeasure::provisional`]; the lowest such speed): a longer run may hunt there, and
+/// the critical speed then be lower.
+pub fn provisional_note(found: &SpeedSearch, hunting: Option<f64>) -> Option<String> {
+    let a = hunting?;
+    let (v, m) = found
+        .runs
+        .iter()
+        .find(|(v, m)| *v <= found.bracket.0 && m.provisional(a))?;
+    Some(format!(
+        "; provisional: the stable run at {v:.2} m/s ends at {:.2} mm, still growing \
+         (×{:.2} over the last 10 % of the run): a longer run may hunt there",
+        m.final_amplitude_m * 1e3,
+        m.final_growth
+    ))
+}
+
 /// Run one case on its load case's scenario.
 pub fn run_case(base: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
     match apply(base, &case.variant) {
@@ -445,7 +462,13 @@ fn run_applied(s: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
         Method::Transient => {
             let found = scenario_critical_speed(s, &st.search, false, &|_, _| {})
                 .map_err(|e| e.to_string());
-            from_search(case.clone(), found)
+            let note = found
+                .as_ref()
+                .ok()
+                .and_then(|f| provisional_note(f, st.search.criterion.hunting_amplitude));
+            let mut out = from_search(case.clone(), found);
+            out.note += note.as_deref().unwrap_or("");
+            out
         }
         Method::RampDown => {
             let mut out = from_search(case.clone(), Err(String::new()));

@@ -338,7 +338,16 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
                 anyhow::anyhow!("critical-speed search failed ({}): {e}", load.name())
             })?;
             text += &search_text(&s.name, &found);
+            let provisional = crate::analysis::stability_study::provisional_note(
+                &found,
+                st.criterion.hunting_amplitude,
+            )
+            .map(|n| n.trim_start_matches("; ").to_string());
+            if let Some(n) = &provisional {
+                text += &format!("  {n}\n");
+            }
             j["search"] = serde_json::to_value(&found)?;
+            j["provisional"] = serde_json::to_value(&provisional)?;
         }
         if method.eigen() {
             let mut e = serde_json::Map::new();
@@ -383,14 +392,15 @@ fn search_text(name: &str, found: &crate::analysis::stability::SpeedSearch) -> S
         "{}: critical speed {:.2} m/s (stable at {:.2}, unstable at {:.2})\n",
         name, found.critical_speed, found.bracket.0, found.bracket.1
     );
-    t += "  V [m/s]  verdict   decay [1/km]  peak mm  final mm  f [Hz]  wavelength m\n";
+    t += "  V [m/s]  verdict   decay [1/km]  peak mm  final mm  growth  f [Hz]  wavelength m\n";
     for (v, m) in &found.runs {
         t += &format!(
-            "{v:>9.3}  {:<8} {:>12.3} {:>8.3} {:>9.3} {:>7.3} {:>13.2}\n",
+            "{v:>9.3}  {:<8} {:>12.3} {:>8.3} {:>9.3} {:>7.2} {:>7.3} {:>13.2}\n",
             if m.stable { "stable" } else { "unstable" },
             m.decay_rate_per_m * 1e3,
             m.peak_amplitude_m * 1e3,
             m.final_amplitude_m * 1e3,
+            m.final_growth,
             m.frequency_hz,
             m.wavelength_m
         );
