@@ -38,7 +38,7 @@ fn final_amplitude(base: &Scenario, v: &Variant, speed: f64) -> f64 {
 
 /// Catches a wagon that no longer reproduces the seed's baseline critical speeds
 /// (tare 65 m/s, laden 61 m/s, μ = 0.4): no hunting 12 % below, hunting flange to flange
-/// 8 % above (measured: 62.7 and 60.2 m/s).
+/// 8 % above (measured: 62.7 and 59.1 m/s).
 #[test]
 fn baseline_brackets_the_seed_critical_speed() {
     for (load, seed) in [("tare", 65.0), ("laden", 61.0)] {

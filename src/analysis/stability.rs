@@ -89,6 +89,9 @@ pub struct DecayMeasure {
     pub wavelength_m: f64,
     /// The verdict of the criterion.
     pub stable: bool,
+    /// Simulated time of the run judged [s] (a search extends provisional runs; 0: the
+    /// measure of a record, not of a search's run).
+    pub duration_s: f64,
     /// EN 14363 stability quantity: the largest 100 m sliding rms of ΣY over the wheelsets
     /// after the impulse [N] (NaN: not measured, or the run shorter than 100 m).
     pub sum_y_rms_n: f64,
@@ -130,6 +133,7 @@ pub fn decay_measure(
             frequency_hz: nan,
             wavelength_m: nan,
             stable: false,
+            duration_s: 0.0,
             sum_y_rms_n: nan,
             sum_y_rms_limit_n: nan,
         };
@@ -210,10 +214,38 @@ pub fn decay_measure(
         frequency_hz: freq,
         wavelength_m: wl,
         stable,
+        duration_s: 0.0,
         offset_m: offset,
         sum_y_rms_n: nan,
         sum_y_rms_limit_n: nan,
     }
+}
+
+/// Doublings of a run whose stable verdict is provisional ([`DecayMeasure::provisional`]):
+/// the search runs it again at 2× and 4× the duration until the verdict is not provisional.
+pub const EXTENSIONS: u32 = 2;
+
+/// The measure of `measure(duration)`, run again at twice and four times the duration
+/// while its stable verdict is provisional under the hunting criterion of `c` (at most
+/// [`EXTENSIONS`] doublings); its `duration_s` is that of the run judged.
+pub fn until_decided(
+    mut measure: impl FnMut(f64) -> Result<DecayMeasure, String>,
+    duration: f64,
+    c: &DecayCriterion,
+) -> Result<DecayMeasure, String> {
+    let mut d = duration;
+    let mut m = measure(d)?;
+    let mut doublings = 0;
+    while let Some(a) = c.hunting_amplitude {
+        if !m.provisional(a) || doublings == EXTENSIONS {
+            break;
+        }
+        d *= 2.0;
+        doublings += 1;
+        m = measure(d)?;
+    }
+    m.duration_s = d;
+    Ok(m)
 }
 
 /// Share of the hunting amplitude above which a stable run that ends still growing
@@ -483,10 +515,11 @@ pub fn scenario_critical_speed(
         .map(|i| i.start + i.duration)
         .unwrap_or(0.0);
     let column = format!("y{}_m", st.wheelset);
-    let run_at = |v: f64| -> Result<DecayMeasure, String> {
+    // one run at speed v for `duration` seconds, measured
+    let measure_at = |v: f64, duration: f64| -> Result<DecayMeasure, String> {
         let mut s = base.clone();
         s.speed = crate::track::frame::SpeedProfile::Constant { speed: v };
-        s.duration = st.duration;
+        s.duration = duration;
         let r = crate::analysis::running::run(&s, &mut |_| {}).map_err(|e| e.to_string())?;
         if let Some(f) = &r.failure {
             if f.reason.contains("derailment") {
@@ -499,10 +532,10 @@ pub fn scenario_critical_speed(
                     frequency_hz: f64::NAN,
                     wavelength_m: f64::NAN,
                     stable: false,
+                    duration_s: 0.0,
                     sum_y_rms_n: f64::INFINITY,
                     sum_y_rms_limit_n: f64::NAN,
                 };
-                progress(v, &m);
                 return Ok(m);
             }
             return Err(format!("t = {:.3} s: {}", f.t, f.reason));
@@ -534,6 +567,10 @@ pub fn scenario_critical_speed(
         let axles = r.wheelsets.len().max(1) as f64;
         m.sum_y_rms_n = rms;
         m.sum_y_rms_limit_n = 0.5 * prudhomme_limit(r.static_sum_q_n / axles, 0.85);
+        Ok(m)
+    };
+    let run_at = |v: f64| -> Result<DecayMeasure, String> {
+        let m = until_decided(|d| measure_at(v, d), st.duration, &st.criterion)?;
         progress(v, &m);
         Ok(m)
     };
@@ -772,5 +809,54 @@ mod tests {
             small.stable && !small.provisional(HUNTING_AMPLITUDE),
             "1.5 mm growing"
         );
+    }
+
+    /// Catches a provisional verdict taken as final, or a run extended for nothing: a
+    /// growing oscillation judged stable at 8 s (3.7 mm) is run at 16 s, where it reaches
+    /// the hunting amplitude; a settled one is not extended; one still growing after the
+    /// doublings keeps its last (provisional) verdict at 32 s.
+    #[test]
+    fn provisional_runs_are_run_longer() {
+        let c = DecayCriterion::hunting(HUNTING_AMPLITUDE);
+        let record = |rate: f64, a0: f64, duration: f64| {
+            let n = (duration / 2e-3) as usize;
+            let t: Vec<f64> = (0..n).map(|k| k as f64 * 2e-3).collect();
+            let s: Vec<f64> = t.iter().map(|t| 50.0 * t).collect();
+            let y: Vec<f64> = t
+                .iter()
+                .map(|t| {
+                    let env = (a0 * (rate * t).exp()).min(5.2e-3);
+                    env * (2.0 * std::f64::consts::PI * 5.0 * t).sin()
+                })
+                .collect();
+            Ok(decay_measure(&t, &s, &y, 0.0, &c))
+        };
+        let mut made = Vec::new();
+        let growing = until_decided(
+            |d| {
+                made.push(d);
+                record(0.05, 2.5e-3, d)
+            },
+            8.0,
+            &c,
+        )
+        .unwrap();
+        assert_eq!(made, vec![8.0, 16.0]);
+        assert!(!growing.stable && growing.duration_s == 16.0);
+        let mut made = Vec::new();
+        let settled = until_decided(
+            |d| {
+                made.push(d);
+                record(0.0, 3.5e-3, d)
+            },
+            8.0,
+            &c,
+        )
+        .unwrap();
+        assert_eq!(made, vec![8.0]);
+        assert!(settled.stable && settled.duration_s == 8.0);
+        // growing slowly: 3.1 mm at 8 s … 3.7 mm at 32 s, still below 4 mm
+        let slow = until_decided(|d| record(0.0075, 3.1e-3 / (0.06f64).exp(), d), 8.0, &c).unwrap();
+        assert!(slow.stable && slow.provisional(HUNTING_AMPLITUDE) && slow.duration_s == 32.0);
     }
 }
