@@ -37,6 +37,7 @@ fn bench(c: &mut Criterion) {
         step: 10.0,
         tolerance: 0.25,
         criterion: DecayCriterion::hunting(HUNTING_AMPLITUDE),
+        tolerance_check: None,
     };
     for (name, speculate) in [
         ("laden_critical_speed_search", true),

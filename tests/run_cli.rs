@@ -451,8 +451,9 @@ fn curving_on_irregular_track_writes_histories() {
 }
 
 /// Catches a stability command that does not search: the runs it reports bracket the
-/// critical speed within 0.25 m/s (stable below, unstable above), and bad ranges are
-/// input errors.
+/// critical speed within 0.25 m/s (stable below, unstable above), each run says how long
+/// the judged run was and how it ended, the tolerance check reruns the bracket (the tare
+/// baseline's verdicts hold at 10× tighter tolerances), and bad ranges are input errors.
 #[test]
 fn stability_brackets_the_critical_speed() {
     let j = json_ok(&[
@@ -462,10 +463,22 @@ fn stability_brackets_the_critical_speed() {
         "--start",
         "55",
         "10",
+        "--tolerance-check",
         "--json",
     ]);
     let lo = j["search"]["bracket"][0].as_f64().unwrap();
     let hi = j["search"]["bracket"][1].as_f64().unwrap();
+    let check = &j["tolerance_check"];
+    assert_eq!(check["factor"].as_f64(), Some(10.0));
+    assert_eq!(check["stable_speed_m_s"].as_f64(), Some(lo));
+    assert_eq!(check["unstable_speed_m_s"].as_f64(), Some(hi));
+    assert_eq!(check["stable_holds"].as_bool(), Some(true), "{check}");
+    assert_eq!(check["unstable_holds"].as_bool(), Some(true), "{check}");
+    for r in j["search"]["runs"].as_array().unwrap() {
+        let d = r[1]["duration_s"].as_f64().unwrap();
+        assert!([6.0, 12.0, 24.0].contains(&d), "{d}");
+        assert!(r[1]["final_growth"].as_f64().is_some_and(|g| g > 0.0));
+    }
     assert!(hi > lo && hi - lo <= 0.25 + 1e-9, "{lo} {hi}");
     // the seed's tare critical speed is 65 m/s (Table 4.4)
     assert!(lo > 0.8 * 65.0 && hi < 1.2 * 65.0, "{lo} {hi}");

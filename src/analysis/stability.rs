@@ -494,6 +494,151 @@ pub struct SearchSettings {
     pub tolerance: f64,
     /// Stability criterion.
     pub criterion: DecayCriterion,
+    /// After the search, run the bracket's two speeds again with every integrator
+    /// tolerance divided by this factor ([`tolerance_check`]; `None`: no check).
+    pub tolerance_check: Option<f64>,
+}
+
+/// The bracket's two verdicts again at tighter integrator tolerances (issue 9 §6): a
+/// verdict that flips says the critical speed lies in a band where the verdict depends on
+/// perturbations of the size of the integration error (`docs/stability.md` §1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ToleranceCheck {
+    /// Every tolerance divided by this factor.
+    pub factor: f64,
+    /// The bracket's stable speed [m/s] and whether it is still stable.
+    pub stable_speed_m_s: f64,
+    /// Still stable at the tighter tolerances.
+    pub stable_holds: bool,
+    /// The bracket's unstable speed [m/s].
+    pub unstable_speed_m_s: f64,
+    /// Still unstable at the tighter tolerances.
+    pub unstable_holds: bool,
+}
+
+impl ToleranceCheck {
+    /// Both verdicts hold.
+    pub fn holds(&self) -> bool {
+        self.stable_holds && self.unstable_holds
+    }
+
+    /// A note for a check that failed (`None` when both verdicts hold).
+    pub fn note(&self) -> Option<String> {
+        let flipped: Vec<String> = [
+            (!self.stable_holds)
+                .then(|| format!("{:.2} m/s turns unstable", self.stable_speed_m_s)),
+            (!self.unstable_holds)
+                .then(|| format!("{:.2} m/s turns stable", self.unstable_speed_m_s)),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        (!flipped.is_empty()).then(|| {
+            format!(
+                "; with {}× tighter tolerances {}: the verdict near the critical speed depends \
+                 on the integration error (a chaotic band, docs/stability.md §1)",
+                self.factor,
+                flipped.join(" and ")
+            )
+        })
+    }
+}
+
+/// [`ToleranceCheck`] of a search's bracket: the scenario `base` with every integrator
+/// tolerance divided by `factor`, its runs measured as the search measures them.
+pub fn tolerance_check(
+    base: &crate::scenario::Scenario,
+    st: &SearchSettings,
+    found: &SpeedSearch,
+    factor: f64,
+) -> Result<ToleranceCheck, SearchError> {
+    let mut tight = base.clone();
+    tight.ode.rtol /= factor;
+    tight.ode.atol_position /= factor;
+    tight.ode.atol_velocity /= factor;
+    let (lo, hi) = found.bracket;
+    let verdict = |v: f64| {
+        until_decided(
+            |d| measure_run(&tight, st, v, d),
+            st.duration,
+            &st.criterion,
+        )
+        .map(|m| m.stable)
+        .map_err(|reason| SearchError::Run { speed: v, reason })
+    };
+    Ok(ToleranceCheck {
+        factor,
+        stable_speed_m_s: lo,
+        stable_holds: verdict(lo)?,
+        unstable_speed_m_s: hi,
+        unstable_holds: !verdict(hi)?,
+    })
+}
+
+/// One run of scenario `base` at speed `v` for `duration` seconds, measured as the search
+/// measures its runs (wheelset `st.wheelset` after the impulse; a derailment is unstable).
+pub fn measure_run(
+    base: &crate::scenario::Scenario,
+    st: &SearchSettings,
+    v: f64,
+    duration: f64,
+) -> Result<DecayMeasure, String> {
+    let after = base
+        .impulse
+        .as_ref()
+        .map(|i| i.start + i.duration)
+        .unwrap_or(0.0);
+    let column = format!("y{}_m", st.wheelset);
+    let mut s = base.clone();
+    s.speed = crate::track::frame::SpeedProfile::Constant { speed: v };
+    s.duration = duration;
+    let r = crate::analysis::running::run(&s, &mut |_| {}).map_err(|e| e.to_string())?;
+    if let Some(f) = &r.failure {
+        if f.reason.contains("derailment") {
+            return Ok(DecayMeasure {
+                peak_amplitude_m: f64::INFINITY,
+                final_amplitude_m: f64::INFINITY,
+                final_growth: f64::NAN,
+                offset_m: f64::NAN,
+                decay_rate_per_m: f64::INFINITY,
+                frequency_hz: f64::NAN,
+                wavelength_m: f64::NAN,
+                stable: false,
+                duration_s: 0.0,
+                sum_y_rms_n: f64::INFINITY,
+                sum_y_rms_limit_n: f64::NAN,
+            });
+        }
+        return Err(format!("t = {:.3} s: {}", f.t, f.reason));
+    }
+    let h = r.history("wheelsets").ok_or("no wheelset history")?;
+    let k = h
+        .index(&column)
+        .ok_or_else(|| format!("no wheelset {}", st.wheelset))?;
+    let (t, sv, y) = (h.column(0), h.column(1), h.column(k));
+    let s_from = sv
+        .iter()
+        .zip(&t)
+        .find(|(_, tt)| **tt >= after)
+        .map(|(s, _)| *s)
+        .unwrap_or(0.0);
+    let mut m = decay_measure(&t, &sv, &y, s_from, &st.criterion);
+    // EN 14363: sliding rms of ΣY over 100 m after the impulse, against half the
+    // Prud'homme limit of the mean static axle load
+    let k0 = sv.partition_point(|x| *x < s_from);
+    let mut rms = f64::NAN;
+    for w in &r.wheelsets {
+        if let Some(j) = h.index(&format!("sum_y{}_n", w.index)) {
+            let q = sliding_rms_max(&sv[k0..], &h.column(j)[k0..], 100.0);
+            if q.is_finite() {
+                rms = if rms.is_finite() { rms.max(q) } else { q };
+            }
+        }
+    }
+    let axles = r.wheelsets.len().max(1) as f64;
+    m.sum_y_rms_n = rms;
+    m.sum_y_rms_limit_n = 0.5 * prudhomme_limit(r.static_sum_q_n / axles, 0.85);
+    Ok(m)
 }
 
 /// Critical speed of a scenario's vehicle by transient runs: at each speed the scenario
@@ -509,68 +654,8 @@ pub fn scenario_critical_speed(
     speculate: bool,
     progress: &(dyn Fn(f64, &DecayMeasure) + Sync),
 ) -> Result<SpeedSearch, SearchError> {
-    let after = base
-        .impulse
-        .as_ref()
-        .map(|i| i.start + i.duration)
-        .unwrap_or(0.0);
-    let column = format!("y{}_m", st.wheelset);
-    // one run at speed v for `duration` seconds, measured
-    let measure_at = |v: f64, duration: f64| -> Result<DecayMeasure, String> {
-        let mut s = base.clone();
-        s.speed = crate::track::frame::SpeedProfile::Constant { speed: v };
-        s.duration = duration;
-        let r = crate::analysis::running::run(&s, &mut |_| {}).map_err(|e| e.to_string())?;
-        if let Some(f) = &r.failure {
-            if f.reason.contains("derailment") {
-                let m = DecayMeasure {
-                    peak_amplitude_m: f64::INFINITY,
-                    final_amplitude_m: f64::INFINITY,
-                    final_growth: f64::NAN,
-                    offset_m: f64::NAN,
-                    decay_rate_per_m: f64::INFINITY,
-                    frequency_hz: f64::NAN,
-                    wavelength_m: f64::NAN,
-                    stable: false,
-                    duration_s: 0.0,
-                    sum_y_rms_n: f64::INFINITY,
-                    sum_y_rms_limit_n: f64::NAN,
-                };
-                return Ok(m);
-            }
-            return Err(format!("t = {:.3} s: {}", f.t, f.reason));
-        }
-        let h = r.history("wheelsets").ok_or("no wheelset history")?;
-        let k = h
-            .index(&column)
-            .ok_or_else(|| format!("no wheelset {}", st.wheelset))?;
-        let (t, sv, y) = (h.column(0), h.column(1), h.column(k));
-        let s_from = sv
-            .iter()
-            .zip(&t)
-            .find(|(_, tt)| **tt >= after)
-            .map(|(s, _)| *s)
-            .unwrap_or(0.0);
-        let mut m = decay_measure(&t, &sv, &y, s_from, &st.criterion);
-        // EN 14363: sliding rms of ΣY over 100 m after the impulse, against half the
-        // Prud'homme limit of the mean static axle load
-        let k0 = sv.partition_point(|x| *x < s_from);
-        let mut rms = f64::NAN;
-        for w in &r.wheelsets {
-            if let Some(j) = h.index(&format!("sum_y{}_n", w.index)) {
-                let q = sliding_rms_max(&sv[k0..], &h.column(j)[k0..], 100.0);
-                if q.is_finite() {
-                    rms = if rms.is_finite() { rms.max(q) } else { q };
-                }
-            }
-        }
-        let axles = r.wheelsets.len().max(1) as f64;
-        m.sum_y_rms_n = rms;
-        m.sum_y_rms_limit_n = 0.5 * prudhomme_limit(r.static_sum_q_n / axles, 0.85);
-        Ok(m)
-    };
     let run_at = |v: f64| -> Result<DecayMeasure, String> {
-        let m = until_decided(|d| measure_at(v, d), st.duration, &st.criterion)?;
+        let m = until_decided(|d| measure_run(base, st, v, d), st.duration, &st.criterion)?;
         progress(v, &m);
         Ok(m)
     };
@@ -858,5 +943,33 @@ mod tests {
         // growing slowly: 3.1 mm at 8 s … 3.7 mm at 32 s, still below 4 mm
         let slow = until_decided(|d| record(0.0075, 3.1e-3 / (0.06f64).exp(), d), 8.0, &c).unwrap();
         assert!(slow.stable && slow.provisional(HUNTING_AMPLITUDE) && slow.duration_s == 32.0);
+    }
+
+    /// Catches a tolerance check that hides a flipped verdict or reports one that held.
+    #[test]
+    fn tolerance_check_notes_only_flipped_verdicts() {
+        let c = ToleranceCheck {
+            factor: 10.0,
+            stable_speed_m_s: 53.91,
+            stable_holds: true,
+            unstable_speed_m_s: 54.06,
+            unstable_holds: true,
+        };
+        assert!(c.holds() && c.note().is_none());
+        let flipped = ToleranceCheck {
+            stable_holds: false,
+            ..c
+        };
+        let n = flipped.note().unwrap();
+        assert!(!flipped.holds());
+        assert!(
+            n.contains("53.91 m/s turns unstable") && !n.contains("54.06"),
+            "{n}"
+        );
+        let both = ToleranceCheck {
+            unstable_holds: false,
+            ..flipped
+        };
+        assert!(both.note().unwrap().contains(" and 54.06 m/s turns stable"));
     }
 }

@@ -462,12 +462,21 @@ fn run_applied(s: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
         Method::Transient => {
             let found = scenario_critical_speed(s, &st.search, false, &|_, _| {})
                 .map_err(|e| e.to_string());
-            let note = found
+            let mut note = found
                 .as_ref()
                 .ok()
-                .and_then(|f| provisional_note(f, st.search.criterion.hunting_amplitude));
+                .and_then(|f| provisional_note(f, st.search.criterion.hunting_amplitude))
+                .unwrap_or_default();
+            if let (Ok(f), Some(factor)) = (&found, st.search.tolerance_check) {
+                note += &match super::stability::tolerance_check(s, &st.search, f, factor) {
+                    Ok(c) => c.note().unwrap_or_else(|| {
+                        format!("; both verdicts hold with {factor}× tighter tolerances")
+                    }),
+                    Err(e) => format!("; tolerance check failed: {e}"),
+                };
+            }
             let mut out = from_search(case.clone(), found);
-            out.note += note.as_deref().unwrap_or("");
+            out.note += &note;
             out
         }
         Method::RampDown => {
@@ -1028,6 +1037,7 @@ mod tests {
                 step: 1.0,
                 tolerance: 0.25,
                 criterion: crate::analysis::stability::DecayCriterion::default(),
+                tolerance_check: None,
             },
             eigen_range: (5.0, 6.0),
         };

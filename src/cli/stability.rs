@@ -9,7 +9,7 @@ use super::run::{scenario_for, Args as RunArgs, ContactArg};
 use super::wagon::Load;
 use crate::analysis::eigen::{linear_critical_speed, FrictionTreatment};
 use crate::analysis::stability::{
-    scenario_critical_speed, DecayCriterion, SearchSettings, HUNTING_AMPLITUDE,
+    scenario_critical_speed, tolerance_check, DecayCriterion, SearchSettings, HUNTING_AMPLITUDE,
 };
 use crate::analysis::stability_study::{self as study, Study, StudySettings};
 use crate::error::InputError;
@@ -57,6 +57,10 @@ pub struct Args {
         allow_negative_numbers = true
     )]
     pub resolution: f64,
+    /// After each search, run the bracket's two speeds again with 10× tighter integrator
+    /// tolerances and report whether their verdicts hold (docs/stability.md §1).
+    #[arg(long)]
+    pub tolerance_check: bool,
     /// Stability criterion of the transient runs.
     #[arg(long, value_enum, default_value = "hunting")]
     pub criterion: CriterionArg,
@@ -303,6 +307,7 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
             step,
             tolerance: a.resolution,
             criterion: criterion(&a)?,
+            tolerance_check: a.tolerance_check.then_some(TOLERANCE_CHECK_FACTOR),
         })
     };
     if let Some(which) = a.study {
@@ -348,6 +353,19 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
             }
             j["search"] = serde_json::to_value(&found)?;
             j["provisional"] = serde_json::to_value(&provisional)?;
+            if let Some(factor) = st.tolerance_check {
+                let c = tolerance_check(&s, &st, &found, factor).map_err(|e| {
+                    anyhow::anyhow!("tolerance check failed ({}): {e}", load.name())
+                })?;
+                text += &match c.note() {
+                    Some(n) => format!("  {}\n", n.trim_start_matches("; ")),
+                    None => format!(
+                        "  both verdicts hold with {factor}× tighter tolerances ({:.2} stable, {:.2} unstable)\n",
+                        c.stable_speed_m_s, c.unstable_speed_m_s
+                    ),
+                };
+                j["tolerance_check"] = serde_json::to_value(c)?;
+            }
         }
         if method.eigen() {
             let mut e = serde_json::Map::new();
@@ -385,6 +403,9 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
     }
     Ok(ExitCode::SUCCESS)
 }
+
+/// Factor of `--tolerance-check`: every integrator tolerance divided by it.
+const TOLERANCE_CHECK_FACTOR: f64 = 10.0;
 
 /// One search as text: the critical speed and every run's measure.
 fn search_text(name: &str, found: &crate::analysis::stability::SpeedSearch) -> String {

@@ -27,6 +27,7 @@ fn search_settings() -> SearchSettings {
         step: 10.0,
         tolerance: 0.25,
         criterion: DecayCriterion::hunting(HUNTING_AMPLITUDE),
+        tolerance_check: None,
     }
 }
 
