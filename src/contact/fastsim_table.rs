@@ -10,15 +10,17 @@
 //! of [`super::fastsim`]). So Fx = g₀ab·F̂x, Fy = g₀ab·F̂y and Mz = g₀a²b·M̂, where F̂x, F̂y, M̂
 //! are functions of (A, B, S) and of a/b alone (through C₁₁, C₂₂, C₂₃ and the a/b in the
 //! spin term), whatever the load, the size of the ellipse and μ. With Kalker's coefficients
-//! in the normalisation, the adhesion limit is the same for every shape (F̂x = −8A/3), so
-//! interpolating in the shape is exact at small creepage.
+//! in the normalisation, the adhesion limit of the longitudinal and lateral creepages is the
+//! same for every shape (F̂x = −8A/3, F̂y = −8B/3), so interpolating in the shape keeps
+//! Kalker's linear theory there.
 //!
 //! *The table.* The shape axis is the fractional row of Kalker's table
 //! ([`super::kalker::table_row`], a/b = 0.1 … 10), on which the coefficients themselves are
 //! linear, continued past both ends by [`EXTENSION_ROWS`] rows of one doubling each, with
 //! [`ROW_DIVISIONS`] nodes per row, over the rows a user of the table asks for
 //! (the profile level: the shapes its contact table can produce). For each shape, a
-//! spherical grid in (A, B, S̃) with S̃ = S·√(a/b) = 4GC₂₃bφ/(πg₀) (measured against S and S·(a/b): below): the magnitude
+//! spherical grid in (A, B, S̃) with S̃ = S·√(a/b) = 4GC₂₃bφ/(πg₀) (chosen by measurement,
+//! see the comment before `cell`): the magnitude
 //! ρ = |(A, B, S̃)| mapped to u = ρ/(ρ₀ + ρ) ([`MAGNITUDE_SCALE`] ρ₀) up to
 //! [`super::spin_table::U_MAX`] (ρ ≤ 199ρ₀; beyond, the edge value: the patch then slides
 //! all over, and the forces depend on the direction only), the polar angle θ = acos(S̃/ρ) over
@@ -32,9 +34,10 @@
 //! (F̂x, F̂y, M̂)(−A, B, S) = (−F̂x, F̂y, M̂)(A, B, S). Interpolation is linear in each of the
 //! four axes. The nodes are FASTSIM on the table's grid (25 × 25 by default, the reference
 //! grid of issue 8), so the table stands for that grid up to the interpolation error:
-//! against it, worst 2.0 % of μN and rms 0.2–0.3 % over creepages up to 1e-2, spin up to
-//! 3 rad/m and a/b = 0.1 … 10, where the direct 12 × 12 sweep is off by up to 5.6 % (rms
-//! 1.8 %) (`tests/contact_fastsim_table.rs` measures it; `docs/contact.md` §FASTSIM table).
+//! against it, forces worst 1.9 % of μN and rms 0.19 % over creepages up to 1e-2, spin up
+//! to 3 rad/m and a/b = 0.1 … 10, where the direct 12 × 12 sweep is off by up to 5.6 % (rms
+//! 1.8 %) (`tests/contact_fastsim_table.rs` measures it; `docs/contact.md`, "FASTSIM of the
+//! profile level, tabulated").
 //! A shape outside the table, or another Poisson's ratio, is swept directly on the same grid.
 
 use std::convert::Infallible;
@@ -49,12 +52,14 @@ use super::spin_table::U_MAX;
 use super::tangential::{ContactEllipse, CreepForces, Creepages, Material};
 use crate::cache::SharedCache;
 
-/// Nodes of the shape axis per row of Kalker's table (measured:
-/// `tests/contact_fastsim_table.rs`).
+/// Nodes of the shape axis per row of Kalker's table (measured with the sampler of
+/// `tests/contact_fastsim_table.rs`: at a/b = 6, between nodes, 3 per row gave a worst
+/// deviation of 1.9 %, 2 per row 2.8 %).
 pub const ROW_DIVISIONS: usize = 3;
 
-/// Cells of the magnitude, polar-angle and azimuth axes (measured:
-/// `tests/contact_fastsim_table.rs`; 16 magnitude cells: worst 2.7 %).
+/// Cells of the magnitude, polar-angle and azimuth axes (measured with the sampler of
+/// `tests/contact_fastsim_table.rs`: worst 2.0 % at a/b = 0.1 … 6; 16 magnitude cells
+/// 2.7 %, 32 of them 2.0 % at a third more build time).
 pub const DEFAULT_CELLS: [usize; 3] = [24, 16, 32];
 
 /// ρ₀ of the magnitude map u = ρ/(ρ₀ + ρ) (measured: ρ₀ = 0.5 / 1 / 2 / 4 gave a worst
