@@ -191,6 +191,18 @@ fn limits_outside_and_symmetry() {
         t.forces(e, 5e4, Creepages::default(), 0.3, &m),
         CreepForces::default()
     );
+    let nan = Creepages {
+        xi: f64::NAN,
+        ..Creepages::default()
+    };
+    let direct = fastsim(e, 5e4, nan, 0.3, &m, TractionBound::Elliptic, t.grid());
+    let got = t.forces(e, 5e4, nan, 0.3, &m);
+    assert!(got.fx.is_nan() && got.fy.is_nan(), "{got:?}");
+    assert_eq!(
+        direct.fx.is_nan(),
+        got.fx.is_nan(),
+        "as the sweep: {direct:?}"
+    );
     let p = t.forces(e, 5e4, c, 0.3, &m);
     let r = t.forces(
         e,

@@ -203,6 +203,11 @@ impl FastsimTable {
                 for it in 0..nt {
                     let (st, ct) = (it as f64 / cells[1] as f64 * FRAC_PI_2).sin_cos();
                     for ip in 0..np {
+                        if it == 0 && ip > 0 {
+                            // pure spin (θ = 0): the same node whatever the azimuth
+                            shell.push(shell[0]);
+                            continue;
+                        }
                         let az = (2.0 * ip as f64 / cells[2] as f64 - 1.0) * FRAC_PI_2;
                         let (sa, ca) = az.sin_cos();
                         let (a_n, b_n, s_n) = (rho * st * ca, rho * st * sa, rho * ct);
@@ -294,8 +299,13 @@ impl FastsimTable {
         let (sx, a) = if a < 0.0 { (-1.0, -a) } else { (1.0, a) };
         let (sy, b, s) = if s < 0.0 { (-1.0, -b, -s) } else { (1.0, b, s) };
         let rho = (a * a + b * b + s * s).sqrt();
-        if rho == 0.0 || !rho.is_finite() {
+        if rho == 0.0 {
             return [0.0; 3];
+        }
+        if !rho.is_finite() {
+            // a non-finite creepage gives a non-finite force, as the sweep does, so that
+            // the integrator names the element instead of running on a silent zero
+            return [f64::NAN; 3];
         }
         let [kr, kt, kp] = self.cells;
         let (is, ts) = cell(shape, self.shapes - 1);
