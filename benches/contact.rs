@@ -121,36 +121,20 @@ fn tangential(c: &mut Criterion) {
         phi: 0.3,
     };
     let (n, mu) = (8.0e4, 0.3);
-    for (nx, ny) in [(25, 25), (10, 10), (50, 50)] {
-        let grid = FastsimGrid { nx, ny };
-        c.bench_function(&format!("fastsim_parabolic_{nx}x{ny}"), |b| {
-            b.iter(|| {
-                fastsim(
-                    black_box(e),
-                    n,
-                    black_box(cr),
-                    mu,
-                    &m,
-                    TractionBound::Parabolic,
-                    grid,
-                )
-            })
+    // elliptic 12 × 12: the direct sweep the profile level used before its table (below)
+    for (name, bound, k) in [
+        ("parabolic", TractionBound::Parabolic, 25),
+        ("parabolic", TractionBound::Parabolic, 10),
+        ("parabolic", TractionBound::Parabolic, 50),
+        ("elliptic", TractionBound::Elliptic, 25),
+        ("elliptic", TractionBound::Elliptic, 12),
+    ] {
+        let grid = FastsimGrid { nx: k, ny: k };
+        c.bench_function(&format!("fastsim_{name}_{k}x{k}"), |b| {
+            b.iter(|| fastsim(black_box(e), n, black_box(cr), mu, &m, bound, grid))
         });
     }
     let grid = FastsimGrid::default();
-    c.bench_function("fastsim_elliptic_25x25", |b| {
-        b.iter(|| {
-            fastsim(
-                black_box(e),
-                n,
-                black_box(cr),
-                mu,
-                &m,
-                TractionBound::Elliptic,
-                grid,
-            )
-        })
-    });
     // FASTSIM in adhesion (tiny creepage) and in partial slip with spin (the case above).
     let adhesion = Creepages {
         xi: 1e-6,
@@ -188,21 +172,8 @@ fn tangential(c: &mut Criterion) {
             )
         })
     });
-    // the profile level's FASTSIM: the direct sweep it used (12 × 12) against the table of
-    // the 25 × 25 sweep (contact::fastsim_table), and one shape slab of its build
-    c.bench_function("fastsim_elliptic_12x12", |b| {
-        b.iter(|| {
-            fastsim(
-                black_box(e),
-                n,
-                black_box(cr),
-                mu,
-                &m,
-                TractionBound::Elliptic,
-                FastsimGrid { nx: 12, ny: 12 },
-            )
-        })
-    });
+    // the profile level's FASTSIM: the table of the 25 × 25 sweep (contact::fastsim_table)
+    // against the direct sweeps above, and one shape slab of its build
     let full = FastsimTable::shared(TractionBound::Elliptic, m.poisson_ratio, grid, (0.1, 10.0));
     c.bench_function("fastsim_table_elliptic_25x25", |b| {
         b.iter(|| full.forces(black_box(e), n, black_box(cr), mu, &m))

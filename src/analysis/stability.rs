@@ -916,32 +916,29 @@ mod tests {
                 .collect();
             Ok(decay_measure(&t, &s, &y, 0.0, &c))
         };
-        let mut made = Vec::new();
-        let growing = until_decided(
-            |d| {
-                made.push(d);
-                record(0.05, 2.5e-3, d)
-            },
-            8.0,
-            &c,
-        )
-        .unwrap();
+        // the measure and the durations run, from 8 s
+        let decide = |rate: f64, a0: f64| {
+            let mut made = Vec::new();
+            let m = until_decided(
+                |d| {
+                    made.push(d);
+                    record(rate, a0, d)
+                },
+                8.0,
+                &c,
+            )
+            .unwrap();
+            (m, made)
+        };
+        let (growing, made) = decide(0.05, 2.5e-3);
         assert_eq!(made, vec![8.0, 16.0]);
         assert!(!growing.stable && growing.duration_s == 16.0);
-        let mut made = Vec::new();
-        let settled = until_decided(
-            |d| {
-                made.push(d);
-                record(0.0, 3.5e-3, d)
-            },
-            8.0,
-            &c,
-        )
-        .unwrap();
+        let (settled, made) = decide(0.0, 3.5e-3);
         assert_eq!(made, vec![8.0]);
         assert!(settled.stable && settled.duration_s == 8.0);
         // growing slowly: 3.1 mm at 8 s … 3.7 mm at 32 s, still below 4 mm
-        let slow = until_decided(|d| record(0.0075, 3.1e-3 / (0.06f64).exp(), d), 8.0, &c).unwrap();
+        let (slow, made) = decide(0.0075, 3.1e-3 / (0.06f64).exp());
+        assert_eq!(made, vec![8.0, 16.0, 32.0]);
         assert!(slow.stable && slow.provisional(HUNTING_AMPLITUDE) && slow.duration_s == 32.0);
     }
 

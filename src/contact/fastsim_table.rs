@@ -49,7 +49,7 @@ use rayon::prelude::*;
 use super::fastsim::{fastsim, FastsimGrid, TractionBound};
 use super::kalker::{kalker_coefficients, row_aspect, table_row, TABLE_ROWS};
 use super::spin_table::U_MAX;
-use super::tangential::{ContactEllipse, CreepForces, Creepages, Material};
+use super::tangential::{carries_load, ContactEllipse, CreepForces, Creepages, Material};
 use crate::cache::SharedCache;
 
 /// Nodes of the shape axis per row of Kalker's table (measured with the sampler of
@@ -112,9 +112,10 @@ fn force_unit(bound: TractionBound, mu_n: f64) -> f64 {
 // a/b = 5 / 6: S 4.5 / 7.2 %, S·√(a/b) 2.2 / 2.8 %, S·(a/b) 2.3 / 2.6 % (rms three times
 // larger).
 
-/// Cell index and fraction of `f` on `cells` unit cells (clamped to the grid).
+/// Cell index and fraction of `f` on `cells` unit cells (clamped to the grid); shared with
+/// [`super::spin_table`].
 #[inline]
-fn cell(f: f64, cells: usize) -> (usize, f64) {
+pub(super) fn cell(f: f64, cells: usize) -> (usize, f64) {
     let f = f.clamp(0.0, cells as f64);
     let i = (f.floor() as usize).min(cells - 1);
     (i, f - i as f64)
@@ -309,7 +310,8 @@ impl FastsimTable {
         }
         let [kr, kt, kp] = self.cells;
         let (is, ts) = cell(shape, self.shapes - 1);
-        let (ir, tr) = cell(rho / (MAGNITUDE_SCALE + rho) / U_MAX * kr as f64, kr);
+        let u = rho / (MAGNITUDE_SCALE + rho);
+        let (ir, tr) = cell(u / U_MAX * kr as f64, kr);
         let (it, tt) = cell((s / rho).min(1.0).acos() / FRAC_PI_2 * kt as f64, kt);
         let (ip, tp) = cell((b.atan2(a) / FRAC_PI_2 + 1.0) * 0.5 * kp as f64, kp);
         let [nr, nt, np] = self.cells.map(|c| c + 1);
@@ -327,7 +329,7 @@ impl FastsimTable {
             }
         }
         // past the table's largest magnitude the edge value holds (full sliding)
-        let u = (rho / (MAGNITUDE_SCALE + rho)).min(U_MAX);
+        let u = u.min(U_MAX);
         [sx * u * out[0], sy * u * out[1], sy * u * out[2]]
     }
 
@@ -344,7 +346,7 @@ impl FastsimTable {
         m: &Material,
     ) -> CreepForces {
         let mu = mu.max(0.0);
-        if !(n > 0.0 && mu > 0.0 && e.a > 0.0 && e.b > 0.0) {
+        if !(carries_load(e, n) && mu > 0.0) {
             return CreepForces::default();
         }
         let Some(shape) = self.shape_position(e, m) else {

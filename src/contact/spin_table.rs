@@ -29,6 +29,7 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use super::fastsim::{fastsim, FastsimGrid, TractionBound};
+use super::fastsim_table::cell;
 use super::kalker::{kalker_coefficients, KalkerCoefficients};
 use super::tangential::{ContactEllipse, Creepages, Material};
 use crate::cache::SharedCache;
@@ -157,11 +158,6 @@ impl SpinMomentTable {
             return 0.0;
         }
         let k = self.half as f64;
-        let cell = |f: f64, cells: usize| {
-            let f = f.clamp(0.0, cells as f64);
-            let i = (f.floor() as usize).min(cells - 1);
-            (i, f - i as f64)
-        };
         let (ir, tr) = cell(rho / (1.0 + rho) / U_MAX * k, self.half);
         let (it, tt) = cell((s / rho).min(1.0).acos() / FRAC_PI_2 * k, self.half);
         let (ip, tp) = cell((b.atan2(a) / PI + 1.0) * 2.0 * k, 4 * self.half);

@@ -132,7 +132,7 @@ pub enum TangentialModel {
 /// True when a patch of ellipse `e` under normal load `n` can carry creep forces (all
 /// positive; NaN is not).
 #[inline]
-fn carries_load(e: ContactEllipse, n: f64) -> bool {
+pub(super) fn carries_load(e: ContactEllipse, n: f64) -> bool {
     n > 0.0 && e.a > 0.0 && e.b > 0.0
 }
 
