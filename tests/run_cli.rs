@@ -135,9 +135,23 @@ fn centred_wagon_stays_centred() {
             assert!(m < 1e-6, "{h}: {m}");
         }
     }
+    // the Lenoir faces of a centred wagon: pressed by their links, no lateral friction
+    let (header, rows) = csv(&out.join("axleboxes.csv"));
+    assert_eq!(header.len(), 2 + 8 * 3, "{header:?}");
+    for (k, h) in header.iter().enumerate().skip(2) {
+        let col = rows.iter().map(|r| r[k]);
+        if h.ends_with("_friction_y_n") {
+            let m = col.map(f64::abs).fold(0.0, f64::max);
+            assert!(m < 1.0, "{h}: {m} N");
+        } else if h.ends_with("_normal_load_n") {
+            let m = col.fold(f64::INFINITY, f64::min);
+            assert!(m > 1e3, "{h}: {m} N");
+        }
+    }
     for f in [
         "wheels.csv",
         "friction.csv",
+        "axleboxes.csv",
         "car_body.csv",
         "wheelset_lateral_displacement.svg",
         "wheelset_yaw.svg",

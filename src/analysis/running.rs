@@ -48,6 +48,8 @@ pub struct RunningSystem {
     pub wheelsets: Vec<RunWheelset>,
     /// Friction elements (sidebearers, friction springs): name and id.
     pub friction: Vec<(String, ElementId)>,
+    /// Lenoir axle boxes: name and id (their face friction is written beside the sidebearers').
+    pub axleboxes: Vec<(String, ElementId)>,
     /// The car body (the heaviest body that is not a wheelset), if any.
     pub car_body: Option<(String, BodyId)>,
 }
@@ -260,6 +262,11 @@ pub fn build(s: &Scenario) -> Result<RunningSystem, InputErrors> {
         .chain(spec.friction_spring.iter().map(|e| e.name.clone()))
         .filter_map(|n| system.element_id(&n).map(|id| (n, id)))
         .collect();
+    let axleboxes = spec
+        .axlebox_lenoir
+        .iter()
+        .filter_map(|e| system.element_id(&e.name).map(|id| (e.name.clone(), id)))
+        .collect();
     let car_body = spec
         .body
         .iter()
@@ -270,6 +277,7 @@ pub fn build(s: &Scenario) -> Result<RunningSystem, InputErrors> {
         system,
         wheelsets,
         friction,
+        axleboxes,
         car_body,
     })
 }
@@ -648,7 +656,15 @@ fn integrate_segments(
     total.expect("at least one segment")
 }
 
-/// Histories at every sample: wheelsets, wheels, friction elements, car body.
+/// Signals of a Lenoir axle box written per sample, with their column suffixes: the face
+/// friction (lateral, vertical) and the total normal load on the faces.
+const AXLEBOX_SIGNALS: [(&str, &str); 3] = [
+    ("friction_y", "friction_y_n"),
+    ("friction_z", "friction_z_n"),
+    ("normal_load", "normal_load_n"),
+];
+
+/// Histories at every sample: wheelsets, wheels, friction elements, axle boxes, car body.
 fn histories(
     rs: &RunningSystem,
     t: &[f64],
@@ -685,6 +701,13 @@ fn histories(
             .flat_map(|(n, _)| [format!("{n}_force_n"), format!("{n}_normal_load_n")])
             .collect(),
     );
+    let mut h_a = History::new(
+        "axleboxes",
+        rs.axleboxes
+            .iter()
+            .flat_map(|(n, _)| AXLEBOX_SIGNALS.iter().map(move |(_, c)| format!("{n}_{c}")))
+            .collect(),
+    );
     let mut h_b = History::new(
         "car_body",
         [
@@ -719,6 +742,13 @@ fn histories(
             );
         }
         h_f.rows.push(r_f);
+        let mut r_a = vec![tk, sk];
+        for (_, id) in &rs.axleboxes {
+            for (signal, _) in AXLEBOX_SIGNALS {
+                r_a.push(sys.signal_by_name(&ws, *id, signal).unwrap_or(f64::NAN));
+            }
+        }
+        h_a.rows.push(r_a);
         if let Some((_, b)) = &rs.car_body {
             let ui = sys.u_index(*b);
             let qi = sys.q_index(*b);
@@ -737,6 +767,9 @@ fn histories(
     let mut out = vec![h_ws, h_w];
     if !rs.friction.is_empty() {
         out.push(h_f);
+    }
+    if !rs.axleboxes.is_empty() {
+        out.push(h_a);
     }
     if rs.car_body.is_some() {
         out.push(h_b);
