@@ -38,6 +38,7 @@ fn bench(c: &mut Criterion) {
         tolerance: 0.25,
         criterion: DecayCriterion::hunting(HUNTING_AMPLITUDE),
         tolerance_check: None,
+        scan: None,
     };
     for (name, speculate) in [
         ("laden_critical_speed_search", true),

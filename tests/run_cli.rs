@@ -520,6 +520,59 @@ fn stability_brackets_the_critical_speed() {
     }
 }
 
+/// Catches a scan that assumes the verdict monotone in speed, or misreports its windows:
+/// the tare wagon under a steady lateral acceleration of 1 m/s² hunts in a body-lateral
+/// cycle from about 30 m/s, is stable again above about 53 m/s and hunts in the bogies'
+/// mode from about 66 m/s (docs/stability.md §4); every run's verdict must match the
+/// window it lies in, and a bad step is an input error naming `--scan`.
+#[test]
+fn stability_scan_finds_a_stable_window_above_hunting() {
+    let d = temp_dir("scan");
+    let text = include_str!("../scenarios/y25_tare_straight.toml").to_string()
+        + "\n[field]\nlateral_acceleration = 1.0\n";
+    let sc = scenario(&d, "tare_ay.toml", &text);
+    let sc = sc.to_str().unwrap();
+    let j = json_ok(&[
+        "stability",
+        "--scenario",
+        sc,
+        "--range",
+        "20",
+        "70",
+        "--scan",
+        "10",
+        "--resolution",
+        "2.5",
+        "--json",
+    ]);
+    let scan = &j["scan"];
+    let bounds = scan["boundaries"].as_array().unwrap();
+    let onsets: Vec<bool> = bounds
+        .iter()
+        .map(|b| b["onset"].as_bool().unwrap())
+        .collect();
+    assert_eq!(onsets, [true, false, true], "{scan}");
+    let speed = |k: usize| bounds[k]["speed_m_s"].as_f64().unwrap();
+    assert!(speed(0) > 20.0 && speed(0) < 40.0, "{scan}");
+    assert!(speed(1) > 45.0 && speed(1) < 60.0, "{scan}");
+    assert!(speed(2) > 60.0 && speed(2) < 70.0, "{scan}");
+    assert_eq!(j["critical_speed_m_s"].as_f64(), Some(speed(0)));
+    assert_eq!(j["search"]["critical_speed"].as_f64(), Some(speed(0)));
+    for r in scan["runs"].as_array().unwrap() {
+        let (v, stable) = (r[0].as_f64().unwrap(), r[1]["stable"].as_bool().unwrap());
+        let hunting = (speed(0)..speed(1)).contains(&v) || v >= speed(2);
+        assert_eq!(stable, !hunting, "run at {v} m/s: {scan}");
+    }
+    for step in ["0", "-1", "NaN", "1e-4"] {
+        let bad = raildyn()
+            .args(["stability", "--scan", step])
+            .output()
+            .unwrap();
+        assert_eq!(bad.status.code(), Some(2), "--scan {step}");
+        assert!(stderr(&bad).contains("--scan"), "{}", stderr(&bad));
+    }
+}
+
 /// Catches `--method` or `--load both` ignored or misreported: the eigenvalue method for
 /// both loads gives one object per load with the two friction treatments and no transient
 /// search, the tare one equal to `raildyn eigen --critical` over the same range; the

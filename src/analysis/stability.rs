@@ -285,6 +285,14 @@ pub enum SearchError {
         /// Why.
         reason: String,
     },
+    /// A scan's grid asks for more runs than [`MAX_SCAN_SPEEDS`].
+    #[error("a scan of {speeds} speeds exceeds the limit of {max} (use a coarser step)")]
+    TooManySpeeds {
+        /// Speeds the grid would need.
+        speeds: usize,
+        /// The limit.
+        max: usize,
+    },
     /// Stable (or unstable) over the whole speed range.
     #[error("no change of stability between {v_min} and {v_max} m/s (all runs {verdict})")]
     NoBracket {
@@ -462,6 +470,203 @@ fn search_core(
     })
 }
 
+/// Most speeds a scan's grid may run ([`scan_stability`]; bounds `--scan`).
+pub const MAX_SCAN_SPEEDS: usize = 400;
+
+/// A change of verdict found by [`scan_stability`], bisected to the scan's tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Boundary {
+    /// The stable speed next to the boundary [m/s].
+    pub stable_m_s: f64,
+    /// The unstable speed next to the boundary [m/s].
+    pub unstable_m_s: f64,
+    /// The boundary: their midpoint [m/s].
+    pub speed_m_s: f64,
+    /// Unstable above the boundary (an onset of hunting); false: stable above it.
+    pub onset: bool,
+}
+
+/// Stability over a whole speed range: every verdict change of a grid, bisected.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpeedScan {
+    /// Grid step [m/s].
+    pub step: f64,
+    /// Speed range [m/s].
+    pub range: (f64, f64),
+    /// Verdict changes by increasing speed.
+    pub boundaries: Vec<Boundary>,
+    /// Every run: speed and its measure, by increasing speed.
+    pub runs: Vec<(f64, DecayMeasure)>,
+}
+
+impl SpeedScan {
+    /// The lowest speed of hunting: the first onset, the range's start when the grid's
+    /// first speed already hunts, `None` when nothing hunts [m/s].
+    pub fn critical_speed(&self) -> Option<f64> {
+        match self.runs.first() {
+            Some((v, m)) if !m.stable => Some(*v),
+            _ => self
+                .boundaries
+                .iter()
+                .find(|b| b.onset)
+                .map(|b| b.speed_m_s),
+        }
+    }
+
+    /// The scan as a search whose bracket is the lowest onset of hunting (its runs all
+    /// kept); no onset is [`SearchError::NoBracket`], as for a bracketing search.
+    pub fn as_search(&self) -> Result<SpeedSearch, SearchError> {
+        let no_bracket = |verdict| SearchError::NoBracket {
+            v_min: self.range.0,
+            v_max: self.range.1,
+            verdict,
+        };
+        match self.runs.first() {
+            None => return Err(no_bracket("stable")),
+            Some((_, m)) if !m.stable => return Err(no_bracket("unstable")),
+            _ => {}
+        }
+        let b = self
+            .boundaries
+            .iter()
+            .find(|b| b.onset)
+            .ok_or_else(|| no_bracket("stable"))?;
+        Ok(SpeedSearch {
+            bracket: (b.stable_m_s, b.unstable_m_s),
+            critical_speed: b.speed_m_s,
+            runs: self.runs.clone(),
+        })
+    }
+
+    /// The windows as one line: "stable 5.00–29.77, unstable 29.77–53.05, … m/s".
+    pub fn windows_text(&self) -> String {
+        let w: Vec<String> = self
+            .windows()
+            .iter()
+            .map(|(a, b, stable)| {
+                format!(
+                    "{} {a:.2}–{b:.2}",
+                    if *stable { "stable" } else { "unstable" }
+                )
+            })
+            .collect();
+        w.join(", ") + " m/s"
+    }
+
+    /// The range cut at the boundaries: (from, to [m/s], stable) by increasing speed.
+    pub fn windows(&self) -> Vec<(f64, f64, bool)> {
+        let Some((_, first)) = self.runs.first() else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        let (mut from, mut stable) = (self.range.0, first.stable);
+        for b in &self.boundaries {
+            out.push((from, b.speed_m_s, stable));
+            (from, stable) = (b.speed_m_s, !b.onset);
+        }
+        out.push((from, self.range.1, stable));
+        out
+    }
+}
+
+/// Scan the range [v_min, v_max] on a grid of `step` (every grid speed is run, in
+/// parallel), then bisect every change of verdict to `tolerance`: the stability windows of
+/// a vehicle whose verdict is not monotone in speed, which a bracketing search cannot see
+/// (the tare wagon under a lateral acceleration hunts at 30–50 m/s and is stable again
+/// above: docs/stability.md §4).
+pub fn scan_stability(
+    run: impl Fn(f64) -> Result<DecayMeasure, String> + Sync,
+    step: f64,
+    (v_min, v_max): (f64, f64),
+    tolerance: f64,
+) -> Result<SpeedScan, SearchError> {
+    use rayon::prelude::*;
+    let cells = ((v_max - v_min) / step).floor();
+    let n = if cells.is_finite() && cells >= 0.0 {
+        cells as usize + 1
+    } else {
+        usize::MAX
+    };
+    let mut speeds: Vec<f64> = (0..n.min(MAX_SCAN_SPEEDS + 1))
+        .map(|k| v_min + k as f64 * step)
+        .collect();
+    if speeds.last().is_some_and(|v| v_max - v > 1e-9 * v_max) {
+        speeds.push(v_max);
+    }
+    if n > MAX_SCAN_SPEEDS || speeds.len() > MAX_SCAN_SPEEDS {
+        return Err(SearchError::TooManySpeeds {
+            speeds: n.max(speeds.len()),
+            max: MAX_SCAN_SPEEDS,
+        });
+    }
+    let measured = |v: f64| {
+        run(v)
+            .map(|m| (v, m))
+            .map_err(|reason| SearchError::Run { speed: v, reason })
+    };
+    let grid: Vec<(f64, DecayMeasure)> = speeds
+        .par_iter()
+        .map(|&v| measured(v))
+        .collect::<Result<_, _>>()?;
+    let bisected: Vec<(Boundary, Vec<(f64, DecayMeasure)>)> = grid
+        .windows(2)
+        .filter(|w| w[0].1.stable != w[1].1.stable)
+        .map(|w| (w[0].0, w[0].1.stable, w[1].0))
+        .collect::<Vec<_>>()
+        .into_par_iter()
+        .map(|(mut lo, lo_stable, mut hi)| {
+            let mut runs = Vec::new();
+            while hi - lo > tolerance {
+                let mid = 0.5 * (lo + hi);
+                let (v, m) = measured(mid)?;
+                if m.stable == lo_stable {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+                runs.push((v, m));
+            }
+            let (stable_m_s, unstable_m_s) = if lo_stable { (lo, hi) } else { (hi, lo) };
+            let b = Boundary {
+                stable_m_s,
+                unstable_m_s,
+                speed_m_s: 0.5 * (lo + hi),
+                onset: lo_stable,
+            };
+            Ok((b, runs))
+        })
+        .collect::<Result<_, SearchError>>()?;
+    let mut runs = grid;
+    let mut boundaries = Vec::new();
+    for (b, r) in bisected {
+        boundaries.push(b);
+        runs.extend(r);
+    }
+    runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(SpeedScan {
+        step,
+        range: (v_min, v_max),
+        boundaries,
+        runs,
+    })
+}
+
+/// [`scan_stability`] of a scenario's transient runs, measured as
+/// [`scenario_critical_speed`] measures them; `progress` sees every run.
+pub fn scenario_scan(
+    base: &crate::scenario::Scenario,
+    st: &SearchSettings,
+    step: f64,
+    progress: &(dyn Fn(f64, &DecayMeasure) + Sync),
+) -> Result<SpeedScan, SearchError> {
+    let run_at = |v: f64| -> Result<DecayMeasure, String> {
+        let m = until_decided(|d| measure_run(base, st, v, d), st.duration, &st.criterion)?;
+        progress(v, &m);
+        Ok(m)
+    };
+    scan_stability(run_at, step, st.range, st.tolerance)
+}
+
 /// Prud'homme limit of the track-shifting force ΣY for static axle load `axle_load` [N]:
 /// α·(10 kN + P/3) with α = 0.85 for freight wagons (EN 14363) [N].
 pub fn prudhomme_limit(axle_load: f64, alpha: f64) -> f64 {
@@ -497,6 +702,9 @@ pub struct SearchSettings {
     /// After the search, run the bracket's two speeds again with every integrator
     /// tolerance divided by this factor ([`tolerance_check`]; `None`: no check).
     pub tolerance_check: Option<f64>,
+    /// Scan the whole range on a grid of this step and bisect every verdict change
+    /// ([`scan_stability`]) instead of bracketing from `start` (`None`: bracket) [m/s].
+    pub scan: Option<f64>,
 }
 
 /// The bracket's two verdicts again at tighter integrator tolerances (issue 9 §6): a
@@ -647,7 +855,8 @@ pub fn measure_run(
 /// [`decay_measure`]; a derailment counts as unstable. `progress` sees every run. With
 /// `speculate` the search makes a second run beside each one
 /// ([`search_critical_speed_speculative`]: the same result in fewer run times when a core
-/// is idle; leave it off where other searches keep the cores busy).
+/// is idle; leave it off where other searches keep the cores busy). With `st.scan` the
+/// range is scanned instead ([`scenario_scan`]) and the lowest onset is the bracket.
 pub fn scenario_critical_speed(
     base: &crate::scenario::Scenario,
     st: &SearchSettings,
@@ -659,6 +868,9 @@ pub fn scenario_critical_speed(
         progress(v, &m);
         Ok(m)
     };
+    if let Some(step) = st.scan {
+        return scan_stability(run_at, step, st.range, st.tolerance)?.as_search();
+    }
     if speculate {
         let threshold = st.criterion.hunting_amplitude;
         search_critical_speed_speculative(
@@ -682,8 +894,9 @@ pub struct RampDown {
     pub speed_start_m_s: f64,
     /// Deceleration [m/s²] (positive).
     pub deceleration_m_s2: f64,
-    /// Speed of the first half-cycle of the first [`RAMP_SETTLED_HALF_CYCLES`] in a row
-    /// below the hunting amplitude [m/s] (None: it hunted to the end, or never hunted).
+    /// Speed of the first half-cycle after which the envelope stays below the hunting
+    /// amplitude for [`RAMP_SETTLED_SPEED`] of ramp [m/s] (None: it hunted to the end, or
+    /// never hunted).
     pub critical_speed_m_s: Option<f64>,
     /// Whether the vehicle hunted at the start (half-cycle amplitude above the threshold).
     pub hunting_at_start: bool,
@@ -696,30 +909,42 @@ pub struct RampDown {
     pub note: String,
 }
 
-/// Half-cycles in a row below the hunting amplitude that make the ramp-down's cycle dead:
-/// one low peak of an irregular flange cycle does not end it (about 0.5 m/s of ramp at
-/// 6 Hz and 0.5 m/s²).
+/// Speed span over which the ramp-down's envelope must stay below the hunting amplitude
+/// for the cycle to count as dead [m/s]: a flange cycle whose peaks dip below the
+/// amplitude for a few cycles and come back (the profile level's, measured: for 0.3–1 m/s)
+/// is one cycle, not a death and a second cycle (4 s of ramp at 0.5 m/s²).
+pub const RAMP_SETTLED_SPEED: f64 = 2.0;
+
+/// Fewest half-cycles below the amplitude that make the cycle dead, however slow the ramp.
 pub const RAMP_SETTLED_HALF_CYCLES: usize = 6;
 
 /// Ramp-down verdict of an envelope (speed [m/s], half-cycle amplitude [m]) in decreasing
 /// speed: the critical speed where the cycle hunting at the start first stays below
-/// `amplitude` for [`RAMP_SETTLED_HALF_CYCLES`] half-cycles, and any later cycle above
+/// `amplitude` for [`RAMP_SETTLED_SPEED`] (and at least [`RAMP_SETTLED_HALF_CYCLES`]
+/// half-cycles; the window ends early at the end of the record), and any later cycle above
 /// it (a second branch at low speed, reported, not taken for the first one's end).
 pub fn ramp_verdict(
     envelope: &[(f64, f64)],
     amplitude: f64,
 ) -> (Option<f64>, Option<(f64, f64, f64)>, String) {
-    let n = RAMP_SETTLED_HALF_CYCLES;
     let above = |k: usize| envelope[k].1 >= amplitude;
     let Some(first) = (0..envelope.len().min(4)).find(|&k| above(k)) else {
         return (None, None, "no hunting at the start speed".to_string());
     };
-    let death =
-        (first..envelope.len().saturating_sub(n - 1)).find(|&j| (j..j + n).all(|k| !above(k)));
+    // the half-cycles from `j` within the settling span (to the end of the record)
+    let span_end = |j: usize| {
+        let v = envelope[j].0 - RAMP_SETTLED_SPEED;
+        j + envelope[j..].partition_point(|e| e.0 > v)
+    };
+    let death = (first..envelope.len()).find(|&j| {
+        let end = span_end(j);
+        end - j >= RAMP_SETTLED_HALF_CYCLES && (j..end).all(|k| !above(k))
+    });
     let Some(j) = death else {
         let end = envelope.last().map_or(0.0, |e| e.0);
         return (None, None, format!("still hunting at {end:.1} m/s"));
     };
+    let n = span_end(j) - j;
     let later: Vec<(f64, f64)> = envelope[j + n..]
         .iter()
         .copied()
@@ -730,8 +955,8 @@ pub fn ramp_verdict(
         _ => None,
     };
     let mut note = format!(
-        "the cycle hunting at the start dies at {:.2} m/s ({n} half-cycles in a row below \
-         {:.1} mm)",
+        "the cycle hunting at the start dies at {:.2} m/s (below {:.1} mm from there on for \
+         {RAMP_SETTLED_SPEED} m/s)",
         envelope[j].0,
         amplitude * 1e3
     );
@@ -867,6 +1092,14 @@ mod tests {
             }
         }
         assert!((ramp_verdict(&e, 4e-3).0.unwrap() - 53.0).abs() < 1e-9);
+        // a dip below the amplitude for 1 m/s (10 half-cycles) is the same cycle going on
+        let dip = |v: f64| match v {
+            v if (70.05..71.05).contains(&v) => 3.0e-3,
+            v => flange(v),
+        };
+        let (vc, again, _) = ramp_verdict(&envelope(dip), 4e-3);
+        assert!((vc.unwrap() - 53.0).abs() < 1e-9, "{vc:?}");
+        assert_eq!(again, None);
         // hunting to the end, and no hunting at the start
         let (vc, _, note) = ramp_verdict(&envelope(|_| 5.2e-3), 4e-3);
         assert_eq!(vc, None);
@@ -875,6 +1108,79 @@ mod tests {
         assert_eq!(vc, None);
         assert!(note.contains("no hunting"), "{note}");
         assert_eq!(ramp_verdict(&[], 4e-3).0, None);
+    }
+
+    /// Catches a scan that misses a window a bracketing search cannot see (hunting at
+    /// 30–50 m/s, stable above, hunting again from 68 m/s), bisects a boundary the wrong
+    /// way, or lets input ask for an unbounded grid or lose a failed run.
+    #[test]
+    fn scan_finds_every_window() {
+        let hunts = |v: f64| (30.0..50.0).contains(&v) || v >= 68.0;
+        let run = |v: f64| {
+            let mut m = fake_run(v, 1e9).unwrap();
+            m.stable = !hunts(v);
+            Ok(m)
+        };
+        let scan = scan_stability(run, 5.0, (5.0, 100.0), 0.25).unwrap();
+        let got: Vec<(f64, bool)> = scan
+            .boundaries
+            .iter()
+            .map(|b| (b.speed_m_s, b.onset))
+            .collect();
+        assert_eq!(got.len(), 3, "{got:?}");
+        for ((v, onset), (want, want_onset)) in
+            got.iter().zip([(30.0, true), (50.0, false), (68.0, true)])
+        {
+            assert!((v - want).abs() <= 0.25, "{v} vs {want}");
+            assert_eq!(*onset, want_onset);
+        }
+        for b in &scan.boundaries {
+            assert!(!hunts(b.stable_m_s) && hunts(b.unstable_m_s), "{b:?}");
+            assert!((b.stable_m_s - b.unstable_m_s).abs() <= 0.25);
+        }
+        assert!((scan.critical_speed().unwrap() - 30.0).abs() <= 0.25);
+        let as_search = scan.as_search().unwrap();
+        assert_eq!(as_search.critical_speed, scan.critical_speed().unwrap());
+        assert!(!hunts(as_search.bracket.0) && hunts(as_search.bracket.1));
+        let w = scan.windows();
+        assert_eq!(w.len(), 4);
+        assert_eq!((w[0].0, w[0].2, w[3].1, w[3].2), (5.0, true, 100.0, false));
+        // 20 grid speeds (5, 10, …, 100) and about 5 bisections per boundary
+        assert!(
+            scan.runs.len() >= 20 && scan.runs.len() <= 20 + 3 * 6,
+            "{}",
+            scan.runs.len()
+        );
+        assert!(scan.runs.windows(2).all(|r| r[0].0 < r[1].0));
+        // the whole range stable: no boundary, no critical speed
+        let calm = scan_stability(|v| fake_run(v, 1e9), 10.0, (5.0, 100.0), 0.25).unwrap();
+        assert!(calm.boundaries.is_empty() && calm.critical_speed().is_none());
+        assert!(matches!(
+            calm.as_search(),
+            Err(SearchError::NoBracket {
+                verdict: "stable",
+                ..
+            })
+        ));
+        assert_eq!(calm.windows(), vec![(5.0, 100.0, true)]);
+        assert_eq!(calm.runs.last().unwrap().0, 100.0);
+        // bounded grid, and a failed run named
+        let e = scan_stability(|v| fake_run(v, 50.0), 1e-3, (5.0, 100.0), 0.25).unwrap_err();
+        assert!(matches!(e, SearchError::TooManySpeeds { .. }), "{e}");
+        let e = scan_stability(
+            |v| {
+                if v > 60.0 {
+                    Err("boom".into())
+                } else {
+                    fake_run(v, 50.0)
+                }
+            },
+            10.0,
+            (5.0, 100.0),
+            0.25,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("failed: boom"), "{e}");
     }
 
     /// The sequential search of the tests: from 40 m/s in 10 m/s steps over 5–100 m/s.

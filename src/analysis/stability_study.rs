@@ -215,13 +215,21 @@ pub fn cases(study: Study, loads: &[&str]) -> Vec<Case> {
             }
         }
         if want(Study::Lenoir) {
-            for mu in [0.15, 0.3, 0.45] {
+            for mu in [0.0, 0.15, 0.3, 0.45] {
                 let v = Variant {
                     lenoir_mu: Some(mu),
                     ..Variant::default()
                 };
                 out.push(case("lenoir", load, v, Method::Transient, None));
             }
+            // no friction anywhere: the transient counterpart of the Linear column's
+            // "friction removed" (the same model, run nonlinearly)
+            let v = Variant {
+                sidebearer_mu: Some(0.0),
+                lenoir_mu: Some(0.0),
+                ..Variant::default()
+            };
+            out.push(case("lenoir", load, v, Method::Transient, None));
         }
     }
     for (k, c) in out.iter_mut().enumerate() {
@@ -460,9 +468,18 @@ pub fn run_case(base: &Scenario, case: &Case, st: &StudySettings) -> CaseResult 
 fn run_applied(s: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
     let r = match case.method {
         Method::Transient => {
-            let found = scenario_critical_speed(s, &st.search, false, &|_, _| {})
-                .map_err(|e| e.to_string());
-            let mut note = found
+            let mut note = String::new();
+            let found = match st.search.scan {
+                // a scan names its windows; its lowest onset is the critical speed
+                Some(step) => super::stability::scenario_scan(s, &st.search, step, &|_, _| {})
+                    .and_then(|scan| {
+                        note = format!("; {}", scan.windows_text());
+                        scan.as_search()
+                    }),
+                None => scenario_critical_speed(s, &st.search, false, &|_, _| {}),
+            }
+            .map_err(|e| e.to_string());
+            note += &found
                 .as_ref()
                 .ok()
                 .and_then(|f| provisional_note(f, st.search.criterion.hunting_amplitude))
@@ -1038,6 +1055,7 @@ mod tests {
                 tolerance: 0.25,
                 criterion: crate::analysis::stability::DecayCriterion::default(),
                 tolerance_check: None,
+                scan: None,
             },
             eigen_range: (5.0, 6.0),
         };

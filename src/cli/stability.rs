@@ -9,7 +9,8 @@ use super::run::{scenario_for, Args as RunArgs, ContactArg};
 use super::wagon::Load;
 use crate::analysis::eigen::{linear_critical_speed, FrictionTreatment};
 use crate::analysis::stability::{
-    scenario_critical_speed, tolerance_check, DecayCriterion, SearchSettings, HUNTING_AMPLITUDE,
+    scenario_critical_speed, scenario_scan, tolerance_check, DecayCriterion, SearchSettings,
+    HUNTING_AMPLITUDE, MAX_SCAN_SPEEDS,
 };
 use crate::analysis::stability_study::{self as study, Study, StudySettings};
 use crate::error::InputError;
@@ -61,6 +62,11 @@ pub struct Args {
     /// tolerances and report whether their verdicts hold (docs/stability.md §1).
     #[arg(long)]
     pub tolerance_check: bool,
+    /// Scan the whole range on a grid of this step instead of bracketing from
+    /// `--start`, and bisect every change of verdict: every stability window, where the
+    /// verdict is not monotone in speed; the critical speed is the lowest onset [m/s].
+    #[arg(long, value_name = "STEP", allow_negative_numbers = true)]
+    pub scan: Option<f64>,
     /// Stability criterion of the transient runs.
     #[arg(long, value_enum, default_value = "hunting")]
     pub criterion: CriterionArg,
@@ -298,6 +304,20 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
         )
         .into());
     }
+    if let Some(step) = a.scan {
+        let n = (hi - lo) / step;
+        if !(step.is_finite() && step > 0.0 && n <= MAX_SCAN_SPEEDS as f64 - 1.0) {
+            return Err(InputError::new(
+                CLI,
+                "--scan",
+                format!(
+                    "need a step > 0 giving at most {MAX_SCAN_SPEEDS} speeds over the range, \
+                     got {step}"
+                ),
+            )
+            .into());
+        }
+    }
     let search_settings = |s: &crate::scenario::Scenario| -> Result<SearchSettings> {
         Ok(SearchSettings {
             wheelset: s.impulse.as_ref().map(|i| i.wheelset).unwrap_or(1),
@@ -308,6 +328,7 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
             tolerance: a.resolution,
             criterion: criterion(&a)?,
             tolerance_check: a.tolerance_check.then_some(TOLERANCE_CHECK_FACTOR),
+            scan: a.scan,
         })
     };
     if let Some(which) = a.study {
@@ -333,38 +354,56 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
         let mut j = serde_json::json!({ "load": load.name(), "scenario": s.name, "settings": st });
         if method.transient() {
             let bars = super::progress::Bars::new();
-            let pb = bars.bar(&format!("critical speed, {}", load.name()));
-            // both cores on the one search: the next run it may need is made beside each
-            let found = scenario_critical_speed(&s, &st, true, &|_, _| {
-                pb.inc(60);
-            });
-            pb.finish_and_clear();
-            let found = found.map_err(|e| {
-                anyhow::anyhow!("critical-speed search failed ({}): {e}", load.name())
-            })?;
-            text += &search_text(&s.name, &found);
-            let provisional = crate::analysis::stability_study::provisional_note(
-                &found,
-                st.criterion.hunting_amplitude,
-            )
-            .map(|n| n.trim_start_matches("; ").to_string());
-            if let Some(n) = &provisional {
-                text += &format!("  {n}\n");
-            }
-            j["search"] = serde_json::to_value(&found)?;
-            j["provisional"] = serde_json::to_value(&provisional)?;
-            if let Some(factor) = st.tolerance_check {
-                let c = tolerance_check(&s, &st, &found, factor).map_err(|e| {
-                    anyhow::anyhow!("tolerance check failed ({}): {e}", load.name())
+            let found = if let Some(step) = a.scan {
+                let pb = bars.bar(&format!("stability scan, {}", load.name()));
+                let scan = scenario_scan(&s, &st, step, &|_, _| {
+                    pb.inc(60);
+                });
+                pb.finish_and_clear();
+                let scan = scan
+                    .map_err(|e| anyhow::anyhow!("stability scan failed ({}): {e}", load.name()))?;
+                text += &scan_text(&s.name, &scan);
+                j["scan"] = serde_json::to_value(&scan)?;
+                j["critical_speed_m_s"] = serde_json::to_value(scan.critical_speed())?;
+                // no onset in the range is a result of the scan, not a failure
+                scan.as_search().ok()
+            } else {
+                let pb = bars.bar(&format!("critical speed, {}", load.name()));
+                // both cores on the one search: the next run it may need is made beside each
+                let found = scenario_critical_speed(&s, &st, true, &|_, _| {
+                    pb.inc(60);
+                });
+                pb.finish_and_clear();
+                let found = found.map_err(|e| {
+                    anyhow::anyhow!("critical-speed search failed ({}): {e}", load.name())
                 })?;
-                text += &match c.note() {
+                text += &search_text(&s.name, &found);
+                Some(found)
+            };
+            if let Some(found) = found {
+                let provisional = crate::analysis::stability_study::provisional_note(
+                    &found,
+                    st.criterion.hunting_amplitude,
+                )
+                .map(|n| n.trim_start_matches("; ").to_string());
+                if let Some(n) = &provisional {
+                    text += &format!("  {n}\n");
+                }
+                j["search"] = serde_json::to_value(&found)?;
+                j["provisional"] = serde_json::to_value(&provisional)?;
+                if let Some(factor) = st.tolerance_check {
+                    let c = tolerance_check(&s, &st, &found, factor).map_err(|e| {
+                        anyhow::anyhow!("tolerance check failed ({}): {e}", load.name())
+                    })?;
+                    text += &match c.note() {
                     Some(n) => format!("  {}\n", n.trim_start_matches("; ")),
                     None => format!(
                         "  both verdicts hold with {factor}× tighter tolerances ({:.2} stable, {:.2} unstable)\n",
                         c.stable_speed_m_s, c.unstable_speed_m_s
                     ),
                 };
-                j["tolerance_check"] = serde_json::to_value(c)?;
+                    j["tolerance_check"] = serde_json::to_value(c)?;
+                }
             }
         }
         if method.eigen() {
@@ -407,14 +446,35 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
 /// Factor of `--tolerance-check`: every integrator tolerance divided by it.
 const TOLERANCE_CHECK_FACTOR: f64 = 10.0;
 
+/// One scan as text: its windows, the lowest speed of hunting and every run's measure.
+fn scan_text(name: &str, found: &crate::analysis::stability::SpeedScan) -> String {
+    let mut t = format!(
+        "{name}: {}; lowest speed of hunting {}\n",
+        found.windows_text(),
+        found
+            .critical_speed()
+            .map_or("none in the range".to_string(), |v| format!("{v:.2} m/s"))
+    );
+    t += &runs_text(&found.runs);
+    t
+}
+
 /// One search as text: the critical speed and every run's measure.
 fn search_text(name: &str, found: &crate::analysis::stability::SpeedSearch) -> String {
     let mut t = format!(
         "{}: critical speed {:.2} m/s (stable at {:.2}, unstable at {:.2})\n",
         name, found.critical_speed, found.bracket.0, found.bracket.1
     );
-    t += "  V [m/s]  verdict   decay [1/km]  peak mm  final mm  growth  f [Hz]  wavelength m\n";
-    for (v, m) in &found.runs {
+    t += &runs_text(&found.runs);
+    t
+}
+
+/// The runs' table: speed, verdict and the measure of each.
+fn runs_text(runs: &[(f64, crate::analysis::stability::DecayMeasure)]) -> String {
+    let mut t =
+        "  V [m/s]  verdict   decay [1/km]  peak mm  final mm  growth  f [Hz]  wavelength m\n"
+            .to_string();
+    for (v, m) in runs {
         t += &format!(
             "{v:>9.3}  {:<8} {:>12.3} {:>8.3} {:>9.3} {:>7.2} {:>7.3} {:>13.2}\n",
             if m.stable { "stable" } else { "unstable" },

@@ -28,6 +28,7 @@ fn search_settings() -> SearchSettings {
         tolerance: 0.25,
         criterion: DecayCriterion::hunting(HUNTING_AMPLITUDE),
         tolerance_check: None,
+        scan: None,
     }
 }
 
@@ -164,12 +165,16 @@ pub fn stability_section(study: Option<&[CaseResult]>) -> Result<Section> {
             sec.heading("The study's Tables 4.3–4.7 and Fig. 4.3 (from the given study result)");
             sec.markdown += &markdown(cases);
             sec.markdown += "\n";
-            sec.html += &format!(
-                "<pre>{}</pre>\n",
-                super::document::escape(&markdown(cases))
-            );
+            sec.html += &format!("<pre>{}</pre>\n", super::document::escape(&markdown(cases)));
         }
-        None => sec.paragraph("The study's tables (Tables 4.3–4.7, Fig. 4.3 and the extensions: 63 cases, about 3.5 min on 2 cores) are not run by the report: run `raildyn stability --study all --out DIR` and `raildyn report --stability DIR` to include them (last full run: docs/results/stability_study.md)."),
+        None => {
+            let n = crate::analysis::stability_study::cases(
+                crate::analysis::stability_study::Study::All,
+                &["tare", "laden"],
+            )
+            .len();
+            sec.paragraph(&format!("The study's tables (Tables 4.3–4.7, Fig. 4.3 and the extensions: {n} cases, about 2 min on 2 cores) are not run by the report: run `raildyn stability --study all --out DIR` and `raildyn report --stability DIR` to include them (last full run: docs/results/stability_study.md)."))
+        }
     }
     Ok(sec)
 }
