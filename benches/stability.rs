@@ -39,6 +39,8 @@ fn bench(c: &mut Criterion) {
         criterion: DecayCriterion::hunting(HUNTING_AMPLITUDE),
         tolerance_check: None,
         scan: None,
+        ensemble: 1,
+        tighten: 1.0,
     };
     for (name, speculate) in [
         ("laden_critical_speed_search", true),

@@ -573,6 +573,58 @@ fn stability_scan_finds_a_stable_window_above_hunting() {
     }
 }
 
+/// Catches an ensemble or a tightening that changes a verdict it should not, or accepts a
+/// bad value: the tare baseline's verdicts hold with 10× tighter tolerances (checked
+/// above), so an ensemble of 2 (impulse ±2 %) and `--tighten 10` keep its critical speed
+/// within issue 9 §6's 0.5 m/s, every run of the ensemble search is unstable only where a
+/// member hunted, and out-of-range values are input errors naming the flag.
+#[test]
+fn stability_ensemble_and_tighten_keep_a_robust_critical_speed() {
+    let search = |extra: &[&str]| {
+        let mut args = vec![
+            "stability",
+            "--duration",
+            "6",
+            "--start",
+            "55",
+            "10",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let j = json_ok(&args);
+        assert!(
+            j["settings"]["ensemble"].is_u64() && j["settings"]["tighten"].is_f64(),
+            "{j}"
+        );
+        j
+    };
+    let single = search(&[]);
+    let v1 = single["search"]["critical_speed"].as_f64().unwrap();
+    let ens = search(&["--ensemble", "2"]);
+    let v2 = ens["search"]["critical_speed"].as_f64().unwrap();
+    assert!(
+        v2 <= v1 + 1e-9 && v1 - v2 <= 0.5,
+        "single {v1}, ensemble {v2}"
+    );
+    for r in ens["search"]["runs"].as_array().unwrap() {
+        let scale = r[1]["impulse_scale"].as_f64().unwrap();
+        assert!(scale == 1.0 || scale == 1.02, "{r}");
+    }
+    let tight = search(&["--tighten", "10"]);
+    let v3 = tight["search"]["critical_speed"].as_f64().unwrap();
+    assert!((v3 - v1).abs() <= 0.5, "default {v1}, 10× tighter {v3}");
+    for (flag, values) in [
+        ("--ensemble", &["0", "10", "-1"][..]),
+        ("--tighten", &["0.5", "NaN", "1e4", "-2"][..]),
+    ] {
+        for v in values {
+            let bad = raildyn().args(["stability", flag, v]).output().unwrap();
+            assert_eq!(bad.status.code(), Some(2), "{flag} {v}");
+            assert!(stderr(&bad).contains(flag), "{flag} {v}: {}", stderr(&bad));
+        }
+    }
+}
+
 /// Catches `--method` or `--load both` ignored or misreported: the eigenvalue method for
 /// both loads gives one object per load with the two friction treatments and no transient
 /// search, the tare one equal to `raildyn eigen --critical` over the same range; the

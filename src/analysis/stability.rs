@@ -97,6 +97,9 @@ pub struct DecayMeasure {
     pub sum_y_rms_n: f64,
     /// Its limit, half the Prud'homme limit of the mean static axle load [N] (NaN: none).
     pub sum_y_rms_limit_n: f64,
+    /// Scale of the impulse peak of the run judged (1: the scenario's; another value: the
+    /// ensemble member that hunted, [`SearchSettings::ensemble`]).
+    pub impulse_scale: f64,
 }
 
 impl DecayMeasure {
@@ -136,6 +139,7 @@ pub fn decay_measure(
             duration_s: 0.0,
             sum_y_rms_n: nan,
             sum_y_rms_limit_n: nan,
+            impulse_scale: 1.0,
         };
     }
     let peak = y[..n].iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -218,6 +222,7 @@ pub fn decay_measure(
         offset_m: offset,
         sum_y_rms_n: nan,
         sum_y_rms_limit_n: nan,
+        impulse_scale: 1.0,
     }
 }
 
@@ -660,7 +665,7 @@ pub fn scenario_scan(
     progress: &(dyn Fn(f64, &DecayMeasure) + Sync),
 ) -> Result<SpeedScan, SearchError> {
     let run_at = |v: f64| -> Result<DecayMeasure, String> {
-        let m = until_decided(|d| measure_run(base, st, v, d), st.duration, &st.criterion)?;
+        let m = judged_run(base, st, v)?;
         progress(v, &m);
         Ok(m)
     };
@@ -705,6 +710,81 @@ pub struct SearchSettings {
     /// Scan the whole range on a grid of this step and bisect every verdict change
     /// ([`scan_stability`]) instead of bracketing from `start` (`None`: bracket) [m/s].
     pub scan: Option<f64>,
+    /// Runs per speed: a stable verdict is confirmed by `ensemble − 1` more runs with the
+    /// impulse peak scaled by 1 ± [`ENSEMBLE_SPREAD`], 1 ± 2·…, and the speed is unstable
+    /// when any of them hunts ([`judged_run`]; 1: the scenario's run alone).
+    pub ensemble: u32,
+    /// Every integrator tolerance of the scenario divided by this factor for every run of
+    /// the search (1: the scenario's own; a convergence check of the whole search).
+    pub tighten: f64,
+}
+
+/// `base` with every integrator tolerance divided by `factor`.
+pub fn tightened(base: &crate::scenario::Scenario, factor: f64) -> crate::scenario::Scenario {
+    let mut s = base.clone();
+    s.ode.rtol /= factor;
+    s.ode.atol_position /= factor;
+    s.ode.atol_velocity /= factor;
+    s
+}
+
+/// Relative step of the impulse peak between ensemble members ([`SearchSettings::ensemble`]).
+pub const ENSEMBLE_SPREAD: f64 = 0.02;
+
+/// Most runs per speed an ensemble may ask for.
+pub const MAX_ENSEMBLE: u32 = 9;
+
+/// Impulse scale of ensemble member `k` (0: the scenario's own): 1, 1 + ε, 1 − ε, 1 + 2ε, …
+pub fn ensemble_scale(k: u32) -> f64 {
+    let n = k.div_ceil(2) as f64;
+    1.0 + if k % 2 == 1 { n } else { -n } * ENSEMBLE_SPREAD
+}
+
+/// The verdict of scenario `base` at speed `v` as a search judges it: the run extended
+/// while provisional ([`until_decided`]), and a stable verdict confirmed by the other
+/// members of the ensemble ([`SearchSettings::ensemble`]); the measure returned is the
+/// scenario's own run, or that of the first member that hunted. In a band where the
+/// verdict depends on perturbations of the size of the integration error (§1 of
+/// docs/stability.md), "unstable when any member hunts" finds the band's lower edge
+/// instead of one draw from it.
+pub fn judged_run(
+    base: &crate::scenario::Scenario,
+    st: &SearchSettings,
+    v: f64,
+) -> Result<DecayMeasure, String> {
+    ensemble_verdict(st.ensemble, |k| {
+        let mut s = base.clone();
+        if k > 0 {
+            let Some(i) = s.impulse.as_mut() else {
+                return Err("an ensemble perturbs the impulse: the scenario has none".into());
+            };
+            i.peak *= ensemble_scale(k);
+        }
+        until_decided(|d| measure_run(&s, st, v, d), st.duration, &st.criterion)
+    })
+}
+
+/// The ensemble's verdict: member 0's measure unless it is stable and a later member
+/// (`member(k)`, k < `ensemble`, made only while every earlier one was stable) hunts, whose
+/// measure is returned with its [`ensemble_scale`].
+pub fn ensemble_verdict(
+    ensemble: u32,
+    mut member: impl FnMut(u32) -> Result<DecayMeasure, String>,
+) -> Result<DecayMeasure, String> {
+    let m = member(0)?;
+    for k in 1..ensemble.clamp(1, MAX_ENSEMBLE) {
+        if !m.stable {
+            break;
+        }
+        let mk = member(k)?;
+        if !mk.stable {
+            return Ok(DecayMeasure {
+                impulse_scale: ensemble_scale(k),
+                ..mk
+            });
+        }
+    }
+    Ok(m)
 }
 
 /// The bracket's two verdicts again at tighter integrator tolerances (issue 9 §6): a
@@ -760,19 +840,12 @@ pub fn tolerance_check(
     found: &SpeedSearch,
     factor: f64,
 ) -> Result<ToleranceCheck, SearchError> {
-    let mut tight = base.clone();
-    tight.ode.rtol /= factor;
-    tight.ode.atol_position /= factor;
-    tight.ode.atol_velocity /= factor;
+    let tight = tightened(base, factor);
     let (lo, hi) = found.bracket;
     let verdict = |v: f64| {
-        until_decided(
-            |d| measure_run(&tight, st, v, d),
-            st.duration,
-            &st.criterion,
-        )
-        .map(|m| m.stable)
-        .map_err(|reason| SearchError::Run { speed: v, reason })
+        judged_run(&tight, st, v)
+            .map(|m| m.stable)
+            .map_err(|reason| SearchError::Run { speed: v, reason })
     };
     Ok(ToleranceCheck {
         factor,
@@ -797,7 +870,7 @@ pub fn measure_run(
         .map(|i| i.start + i.duration)
         .unwrap_or(0.0);
     let column = format!("y{}_m", st.wheelset);
-    let mut s = base.clone();
+    let mut s = tightened(base, st.tighten);
     s.speed = crate::track::frame::SpeedProfile::Constant { speed: v };
     s.duration = duration;
     let r = crate::analysis::running::run(&s, &mut |_| {}).map_err(|e| e.to_string())?;
@@ -815,6 +888,7 @@ pub fn measure_run(
                 duration_s: 0.0,
                 sum_y_rms_n: f64::INFINITY,
                 sum_y_rms_limit_n: f64::NAN,
+                impulse_scale: 1.0,
             });
         }
         return Err(format!("t = {:.3} s: {}", f.t, f.reason));
@@ -864,7 +938,7 @@ pub fn scenario_critical_speed(
     progress: &(dyn Fn(f64, &DecayMeasure) + Sync),
 ) -> Result<SpeedSearch, SearchError> {
     let run_at = |v: f64| -> Result<DecayMeasure, String> {
-        let m = until_decided(|d| measure_run(base, st, v, d), st.duration, &st.criterion)?;
+        let m = judged_run(base, st, v)?;
         progress(v, &m);
         Ok(m)
     };
@@ -1181,6 +1255,60 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("failed: boom"), "{e}");
+    }
+
+    /// Catches an ensemble that stops at a stable member, runs members after a hunting
+    /// one, reports the wrong member's measure, or perturbs the impulse asymmetrically.
+    #[test]
+    fn ensemble_is_unstable_when_any_member_hunts() {
+        let scales: Vec<f64> = (0..5).map(ensemble_scale).collect();
+        for (s, want) in scales.iter().zip([1.0, 1.02, 0.98, 1.04, 0.96]) {
+            assert!((s - want).abs() < 1e-12, "{scales:?}");
+        }
+        let measure = |stable: bool, a: f64| {
+            let mut m = fake_run(50.0, 60.0).unwrap();
+            m.stable = stable;
+            m.final_amplitude_m = a;
+            m
+        };
+        // member 2 hunts: its measure, with its scale; member 3 is never made
+        let mut made = Vec::new();
+        let m = ensemble_verdict(4, |k| {
+            made.push(k);
+            Ok(measure(k != 2, 1e-3 * (k + 1) as f64))
+        })
+        .unwrap();
+        assert_eq!(made, [0, 1, 2]);
+        assert!(!m.stable && m.final_amplitude_m == 3e-3 && m.impulse_scale == 0.98);
+        // all stable: member 0's measure; unstable at once: one run only
+        let mut made = 0;
+        let m = ensemble_verdict(3, |k| {
+            made += 1;
+            Ok(measure(true, 1e-3 * (k + 1) as f64))
+        })
+        .unwrap();
+        assert!(m.stable && m.final_amplitude_m == 1e-3 && m.impulse_scale == 1.0 && made == 3);
+        let mut made = 0;
+        let m = ensemble_verdict(3, |_| {
+            made += 1;
+            Ok(measure(false, 5e-3))
+        })
+        .unwrap();
+        assert!(!m.stable && made == 1);
+        // a failed member fails the verdict; an ensemble of 0 is one run
+        assert!(ensemble_verdict(3, |k| if k == 1 {
+            Err("boom".into())
+        } else {
+            Ok(measure(true, 1e-3))
+        })
+        .is_err());
+        let mut made = 0;
+        ensemble_verdict(0, |_| {
+            made += 1;
+            Ok(measure(true, 1e-3))
+        })
+        .unwrap();
+        assert_eq!(made, 1);
     }
 
     /// The sequential search of the tests: from 40 m/s in 10 m/s steps over 5–100 m/s.

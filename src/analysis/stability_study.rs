@@ -504,7 +504,7 @@ fn run_applied(s: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
                 .hunting_amplitude
                 .unwrap_or(super::stability::HUNTING_AMPLITUDE);
             match super::stability::ramp_down(
-                s,
+                &super::stability::tightened(s, st.search.tighten),
                 st.search.wheelset,
                 st.search.range.1,
                 st.search.range.0,
@@ -1056,6 +1056,8 @@ mod tests {
                 criterion: crate::analysis::stability::DecayCriterion::default(),
                 tolerance_check: None,
                 scan: None,
+                ensemble: 1,
+                tighten: 1.0,
             },
             eigen_range: (5.0, 6.0),
         };

@@ -10,7 +10,7 @@ use super::wagon::Load;
 use crate::analysis::eigen::{linear_critical_speed, FrictionTreatment};
 use crate::analysis::stability::{
     scenario_critical_speed, scenario_scan, tolerance_check, DecayCriterion, SearchSettings,
-    HUNTING_AMPLITUDE, MAX_SCAN_SPEEDS,
+    HUNTING_AMPLITUDE, MAX_ENSEMBLE, MAX_SCAN_SPEEDS,
 };
 use crate::analysis::stability_study::{self as study, Study, StudySettings};
 use crate::error::InputError;
@@ -67,6 +67,25 @@ pub struct Args {
     /// verdict is not monotone in speed; the critical speed is the lowest onset [m/s].
     #[arg(long, value_name = "STEP", allow_negative_numbers = true)]
     pub scan: Option<f64>,
+    /// Runs per speed: a stable verdict is confirmed by K − 1 more runs with the impulse
+    /// peak scaled by 1 ± 2 %, 1 ± 4 %, …, and the speed is unstable when any of them hunts
+    /// (the lower edge of a band where the verdict depends on small perturbations).
+    #[arg(
+        long,
+        value_name = "K",
+        default_value_t = 1,
+        allow_negative_numbers = true
+    )]
+    pub ensemble: u32,
+    /// Divide every integrator tolerance of the scenario by this factor for every run (a
+    /// convergence check of a whole search or study; 1: the scenario's tolerances).
+    #[arg(
+        long,
+        value_name = "F",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
+    pub tighten: f64,
     /// Stability criterion of the transient runs.
     #[arg(long, value_enum, default_value = "hunting")]
     pub criterion: CriterionArg,
@@ -304,6 +323,22 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
         )
         .into());
     }
+    if !(a.tighten.is_finite() && (1.0..=1000.0).contains(&a.tighten)) {
+        return Err(InputError::new(
+            CLI,
+            "--tighten",
+            format!("must be in [1, 1000], got {}", a.tighten),
+        )
+        .into());
+    }
+    if !(1..=MAX_ENSEMBLE).contains(&a.ensemble) {
+        return Err(InputError::new(
+            CLI,
+            "--ensemble",
+            format!("must be in [1, {MAX_ENSEMBLE}], got {}", a.ensemble),
+        )
+        .into());
+    }
     if let Some(step) = a.scan {
         let n = (hi - lo) / step;
         if !(step.is_finite() && step > 0.0 && n <= MAX_SCAN_SPEEDS as f64 - 1.0) {
@@ -329,6 +364,8 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
             criterion: criterion(&a)?,
             tolerance_check: a.tolerance_check.then_some(TOLERANCE_CHECK_FACTOR),
             scan: a.scan,
+            ensemble: a.ensemble,
+            tighten: a.tighten,
         })
     };
     if let Some(which) = a.study {
