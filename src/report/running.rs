@@ -175,7 +175,7 @@ pub fn stability_section(study: Option<&[CaseResult]>) -> Result<Section> {
                 &["tare", "laden"],
             )
             .len();
-            sec.paragraph(&format!("The study's tables (Tables 4.3–4.7, Fig. 4.3 and the extensions: {n} cases, about 2.5 min on 2 cores) are not run by the report: run `raildyn stability --study all --out DIR` and `raildyn report --stability DIR` to include them (last full run: docs/results/stability_study.md)."))
+            sec.paragraph(&format!("The study's tables (Tables 4.3–4.7, Fig. 4.3 and the extensions: {n} cases, about 2 min on 2 cores) are not run by the report: run `raildyn stability --study all --out DIR` and `raildyn report --stability DIR` to include them (last full run: docs/results/stability_study.md)."))
         }
     }
     Ok(sec)
