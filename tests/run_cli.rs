@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 #[path = "common/cli.rs"]
 mod cli;
-use cli::{json_ok, raildyn, stderr, temp_dir};
+use cli::{json_ok, raildyn, rejects, stderr, temp_dir};
 
 const BASE: &str = r#"
 vehicle = "y25_tare"
@@ -510,14 +510,7 @@ fn stability_brackets_the_critical_speed() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--range"));
-    for r in ["0", "-1", "NaN", "11"] {
-        let bad = raildyn()
-            .args(["stability", "--resolution", r])
-            .output()
-            .unwrap();
-        assert_eq!(bad.status.code(), Some(2), "--resolution {r}");
-        assert!(stderr(&bad).contains("--resolution"), "{}", stderr(&bad));
-    }
+    rejects("stability", "--resolution", &["0", "-1", "NaN", "11"]);
 }
 
 /// Catches a scan that assumes the verdict monotone in speed, or misreports its windows:
@@ -563,14 +556,7 @@ fn stability_scan_finds_a_stable_window_above_hunting() {
         let hunting = (speed(0)..speed(1)).contains(&v) || v >= speed(2);
         assert_eq!(stable, !hunting, "run at {v} m/s: {scan}");
     }
-    for step in ["0", "-1", "NaN", "1e-4"] {
-        let bad = raildyn()
-            .args(["stability", "--scan", step])
-            .output()
-            .unwrap();
-        assert_eq!(bad.status.code(), Some(2), "--scan {step}");
-        assert!(stderr(&bad).contains("--scan"), "{}", stderr(&bad));
-    }
+    rejects("stability", "--scan", &["0", "-1", "NaN", "1e-4"]);
 }
 
 /// Catches an ensemble or a tightening that changes a verdict it should not, or accepts a
@@ -613,16 +599,8 @@ fn stability_ensemble_and_tighten_keep_a_robust_critical_speed() {
     let tight = search(&["--tighten", "10"]);
     let v3 = tight["search"]["critical_speed"].as_f64().unwrap();
     assert!((v3 - v1).abs() <= 0.5, "default {v1}, 10× tighter {v3}");
-    for (flag, values) in [
-        ("--ensemble", &["0", "10", "-1"][..]),
-        ("--tighten", &["0.5", "NaN", "1e4", "-2"][..]),
-    ] {
-        for v in values {
-            let bad = raildyn().args(["stability", flag, v]).output().unwrap();
-            assert_eq!(bad.status.code(), Some(2), "{flag} {v}");
-            assert!(stderr(&bad).contains(flag), "{flag} {v}: {}", stderr(&bad));
-        }
-    }
+    rejects("stability", "--ensemble", &["0", "10", "-1"]);
+    rejects("stability", "--tighten", &["0.5", "NaN", "1e4", "-2"]);
 }
 
 /// Catches `--method` or `--load both` ignored or misreported: the eigenvalue method for

@@ -29,3 +29,17 @@ pub fn json_ok(args: &[&str]) -> serde_json::Value {
     assert!(out.status.success(), "{args:?}: {}", stderr(&out));
     serde_json::from_slice(&out.stdout).unwrap()
 }
+
+/// Assert that `raildyn <command> <flag> <value>` is an input error (exit 2) whose message
+/// names `flag`, for every value.
+pub fn rejects(command: &str, flag: &str, values: &[&str]) {
+    for v in values {
+        let out = raildyn().args([command, flag, v]).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{command} {flag} {v}");
+        assert!(
+            stderr(&out).contains(flag),
+            "{command} {flag} {v}: {}",
+            stderr(&out)
+        );
+    }
+}

@@ -562,14 +562,20 @@ pub fn judged_run(
     v: f64,
 ) -> Result<DecayMeasure, String> {
     ensemble_verdict(st.ensemble, |k| {
-        let mut s = base.clone();
-        if k > 0 {
-            let Some(i) = s.impulse.as_mut() else {
+        // member 0 is the scenario itself: no copy
+        let perturbed;
+        let s = if k == 0 {
+            base
+        } else {
+            let mut p = base.clone();
+            let Some(i) = p.impulse.as_mut() else {
                 return Err("an ensemble perturbs the impulse: the scenario has none".into());
             };
             i.peak *= ensemble_scale(k);
-        }
-        until_decided(|d| measure_run(&s, st, v, d), st.duration, &st.criterion)
+            perturbed = p;
+            &perturbed
+        };
+        until_decided(|d| measure_run(s, st, v, d), st.duration, &st.criterion)
     })
 }
 
@@ -746,14 +752,14 @@ pub fn scenario_critical_speed(
     speculate: bool,
     progress: &(dyn Fn(f64, &DecayMeasure) + Sync),
 ) -> Result<SpeedSearch, SearchError> {
+    if let Some(step) = st.scan {
+        return scenario_scan(base, st, step, progress)?.as_search();
+    }
     let run_at = |v: f64| -> Result<DecayMeasure, String> {
         let m = judged_run(base, st, v)?;
         progress(v, &m);
         Ok(m)
     };
-    if let Some(step) = st.scan {
-        return scan_stability(run_at, step, st.range, st.tolerance)?.as_search();
-    }
     if speculate {
         let threshold = st.criterion.hunting_amplitude;
         search_critical_speed_speculative(

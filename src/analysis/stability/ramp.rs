@@ -36,6 +36,12 @@ pub const RAMP_SETTLED_SPEED: f64 = 2.0;
 /// Fewest half-cycles below the amplitude that make the cycle dead, however slow the ramp.
 pub const RAMP_SETTLED_HALF_CYCLES: usize = 6;
 
+/// The first of the envelope's first 4 half-cycles at or above `amplitude`: the vehicle
+/// hunted at the start speed (`None`: it did not).
+fn first_hunting(envelope: &[(f64, f64)], amplitude: f64) -> Option<usize> {
+    envelope.iter().take(4).position(|e| e.1 >= amplitude)
+}
+
 /// Ramp-down verdict of an envelope (speed [m/s], half-cycle amplitude [m]) in decreasing
 /// speed: the critical speed where the cycle hunting at the start first stays below
 /// `amplitude` for [`RAMP_SETTLED_SPEED`] (and at least [`RAMP_SETTLED_HALF_CYCLES`]
@@ -46,7 +52,7 @@ pub fn ramp_verdict(
     amplitude: f64,
 ) -> (Option<f64>, Option<(f64, f64, f64)>, String) {
     let above = |k: usize| envelope[k].1 >= amplitude;
-    let Some(first) = (0..envelope.len().min(4)).find(|&k| above(k)) else {
+    let Some(first) = first_hunting(envelope, amplitude) else {
         return (None, None, "no hunting at the start speed".to_string());
     };
     // the half-cycles from `j` within the settling span (to the end of the record)
@@ -135,7 +141,7 @@ pub fn ramp_down(
             best = (0.0, t[j]);
         }
     }
-    let hunting_at_start = envelope.iter().take(4).any(|(_, a)| *a >= amplitude);
+    let hunting_at_start = first_hunting(&envelope, amplitude).is_some();
     let (critical, regrowth, note) = match r.failure.as_ref() {
         Some(f) => (None, None, format!("the run failed: {}", f.reason)),
         None => ramp_verdict(&envelope, amplitude),
