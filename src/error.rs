@@ -85,6 +85,100 @@ pub fn readable_numbers(text: &str) -> String {
 /// digits; a longer decimal is padding with zeros).
 pub const LONG_NUMBER_DIGITS: usize = 20;
 
+/// Every failure the library reports, one typed enum: bad input, a model that cannot be
+/// assembled, a solver or analysis that could not finish, a file that cannot be read or
+/// written. Each module's own error converts into it with `?`; [`Error::is_input`] tells
+/// bad input (exit code 2 in the command line) from everything else.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// Bad user input: the file, the field and what is wrong, one entry per problem.
+    #[error(transparent)]
+    Input(#[from] InputErrors),
+    /// The model could not be assembled into a system.
+    #[error(transparent)]
+    Assembly(#[from] crate::system::AssemblyError),
+    /// The time integrator or a static solve could not finish.
+    #[error(transparent)]
+    Solve(#[from] crate::solver::SolveError),
+    /// A run could not start.
+    #[error(transparent)]
+    Run(#[from] crate::analysis::running::RunError),
+    /// A critical-speed search failed.
+    #[error(transparent)]
+    Search(#[from] crate::analysis::stability::SearchError),
+    /// The eigen analysis failed.
+    #[error(transparent)]
+    Eigen(#[from] crate::analysis::eigen::EigenError),
+    /// The slant (twist) study failed.
+    #[error(transparent)]
+    Slant(#[from] crate::analysis::slant::SlantError),
+    /// The wheel-rail contact geometry could not be solved.
+    #[error(transparent)]
+    Geometry(#[from] crate::contact::geometry::GeometryError),
+    /// No Hertz solution for the contact curvatures.
+    #[error(transparent)]
+    Hertz(#[from] crate::contact::hertz::HertzError),
+    /// An analysis that could not finish for a reason of its own (`what` names the analysis).
+    #[error("{what}: {reason}")]
+    Analysis {
+        /// The analysis or stage that failed (`"curving run"`, `"stability study"`).
+        what: String,
+        /// Why, in words a user can act on.
+        reason: String,
+    },
+    /// A file that could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file or directory.
+        path: String,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
+}
+
+impl Error {
+    /// An [`Error::Analysis`] from the failing analysis and the reason.
+    pub fn analysis(what: impl Into<String>, reason: impl fmt::Display) -> Self {
+        Self::Analysis {
+            what: what.into(),
+            reason: reason.to_string(),
+        }
+    }
+
+    /// An [`Error::Io`] on `path`.
+    pub fn io(path: impl AsRef<std::path::Path>, source: std::io::Error) -> Self {
+        Self::Io {
+            path: path.as_ref().display().to_string(),
+            source,
+        }
+    }
+
+    /// True when the error is bad user input (directly or wrapped by a module's error).
+    pub fn is_input(&self) -> bool {
+        use crate::analysis::{running::RunError, slant::SlantError};
+        matches!(
+            self,
+            Self::Input(_) | Self::Run(RunError::Input(_)) | Self::Slant(SlantError::Input(_))
+        )
+    }
+}
+
+impl From<InputError> for Error {
+    fn from(e: InputError) -> Self {
+        Self::Input(InputErrors(vec![e]))
+    }
+}
+
+impl From<InputError> for InputErrors {
+    fn from(e: InputError) -> Self {
+        Self(vec![e])
+    }
+}
+
+/// The library's result type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
 /// Several input errors found in one pass (validation collects all before failing).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub struct InputErrors(pub Vec<InputError>);
@@ -194,6 +288,31 @@ mod tests {
     }
 
     use super::*;
+
+    /// Catches an input error that loses its file and field, or a solver failure that
+    /// counts as bad input, on the way into the library's one error type.
+    #[test]
+    fn library_error_keeps_input_and_tells_it_apart() {
+        let e: Error = InputError::new("m.toml", "body[0].mass", "must be positive").into();
+        assert!(e.is_input());
+        assert_eq!(
+            e.to_string(),
+            "m.toml: field `body[0].mass`: must be positive"
+        );
+        let run: Error = crate::analysis::running::RunError::Input(InputErrors(vec![])).into();
+        assert!(run.is_input());
+        let solve: Error = crate::solver::SolveError {
+            t: 0.5,
+            element: None,
+            reason: "step size too small".into(),
+        }
+        .into();
+        assert!(!solve.is_input());
+        assert!(solve.to_string().contains("t = 0.500000 s"));
+        let io = Error::io("out/x.csv", std::io::Error::other("disk full"));
+        assert_eq!(io.to_string(), "out/x.csv: disk full");
+        assert!(!Error::analysis("curving run", "no equilibrium").is_input());
+    }
 
     /// Catches a Display that drops the field path, which users need to find the mistake.
     #[test]

@@ -35,3 +35,5 @@ pub mod side;
 pub mod solver;
 pub mod system;
 pub mod track;
+
+pub use error::{Error, Result};
