@@ -112,7 +112,12 @@ fn curve_run_converges() {
 #[test]
 fn left_and_right_curves_mirror() {
     let text = "name = \"curve\"\nvehicle = \"y25_tare\"\ntrack = \"curve_r400\"\nstart = 40.0\nspeed = 15.5\nduration = 4.0\n\
-                [contact]\nlevel = \"conicity\"\nconicity = 0.2\nfriction = 0.3\ncreep_law = \"polach\"\n";
+                [contact]\nlevel = \"conicity\"\nconicity = 0.2\nfriction = 0.3\ncreep_law = \"polach\"\n\
+                [solver]\nrtol = 1e-7\natol_position = 1e-9\natol_velocity = 1e-7\n";
+    // at tolerances 10× tighter than the defaults: the two runs take different step
+    // sequences, and at the default tolerance the peak load of a rear wheel, reached in a
+    // stick–slip event of its axle box, differs by up to 0.15 % between them (4.5e-5 here,
+    // 7e-6 at 100×: the mirror holds to the integrator's accuracy)
     let left = scenario::parse(text, &Source::Embedded("left".into())).unwrap();
     let mut right = left.clone();
     right.geometry = right.geometry.mirrored();
