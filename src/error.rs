@@ -265,12 +265,6 @@ pub fn read_text_file(path: &std::path::Path, source: &str) -> Result<String, In
         .map_err(|e| utf8_error(e.as_bytes(), e.utf8_error().valid_up_to(), source))
 }
 
-/// True when an error chain contains bad user input (exit code 2).
-pub fn is_input_error(err: &anyhow::Error) -> bool {
-    err.chain()
-        .any(|e| e.is::<InputError>() || e.is::<InputErrors>())
-}
-
 #[cfg(test)]
 mod tests {
     /// Catches a message that prints a huge or tiny value as hundreds of digits: they are
@@ -322,8 +316,5 @@ mod tests {
             e.to_string(),
             "m.toml: field `body[2].mass`: must be positive, got -3"
         );
-        let any: anyhow::Error = e.into();
-        assert!(is_input_error(&any.context("loading model")));
-        assert!(!is_input_error(&anyhow::anyhow!("solver diverged")));
     }
 }

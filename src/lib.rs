@@ -6,7 +6,13 @@
 //!
 //! ## Data flow
 //! model file (TOML) → [`model`] (validated, typed) → `System` (assembled, state layout)
-//! → solver / analysis → results → [`report`]. Nothing flows backwards.
+//! → solver / analysis → results → report (feature `report`). Nothing flows backwards.
+//!
+//! ## Cargo features
+//! - `cli` (default): the `raildyn` command line (`clap`, `indicatif`, `anyhow`); needs `report`.
+//! - `report` (default): the HTML/Markdown report and its SVG charts (`plotters`, `maud`).
+//!
+//! With `default-features = false` the crate is the simulation library alone.
 //!
 //! ## Frame convention
 //! Right-handed, ISO 8855 / EN 14363 style: **x** in the running direction, **y** to the
@@ -19,6 +25,8 @@ pub mod analysis;
 pub mod bodies;
 pub mod cache;
 pub mod cases;
+#[cfg(feature = "cli")]
+#[doc(hidden)]
 pub mod cli;
 pub mod contact;
 pub mod csvfile;
@@ -28,6 +36,9 @@ pub mod friction;
 pub mod math;
 pub mod model;
 pub mod motion;
+#[doc(hidden)]
+pub mod output;
+#[cfg(feature = "report")]
 pub mod report;
 pub mod scenario;
 pub mod seed;

@@ -164,7 +164,8 @@ pub fn least_damped_hunting(modes: &[Mode]) -> Option<&Mode> {
 
 /// How the friction elements enter the linearisation (the study's "Linear" column has
 /// them removed).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "snake_case")]
 pub enum FrictionTreatment {
     /// Linearised as they are: the regularised law at rest is a viscous damper of slope χ.

@@ -12,7 +12,8 @@ use super::stability::{scenario_critical_speed, DecayMeasure, SearchSettings, Sp
 use crate::scenario::Scenario;
 
 /// Which part of the study to run (also the values of `raildyn stability --study`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "snake_case")]
 pub enum Study {
     /// Every table and Fig. 4.3.

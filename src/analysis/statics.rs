@@ -147,7 +147,7 @@ pub struct StaticLoads {
 }
 
 /// Wheel loads Q0 of `model` standing on the level rig.
-pub fn static_loads(model: &Model, rig: &RigSettings) -> Result<StaticLoads, anyhow::Error> {
+pub fn static_loads(model: &Model, rig: &RigSettings) -> crate::Result<StaticLoads> {
     let rs = RigSystem::new(model, rig, &|_| TimeFunction::Constant { value: 0.0 })?;
     let (_, q, info) = rs.equilibrium(0.0, field(0.0), None)?;
     let sum: f64 = q.iter().sum();

@@ -589,8 +589,9 @@ fn check_case(
     let mut e = |field: &str, reason: String| {
         errors.push(InputError::new(name, format!("cases[{k}].{field}"), reason))
     };
-    let study_name = clap::ValueEnum::to_possible_value(&f.study)
-        .map(|v| v.get_name().to_string())
+    let study_name = serde_json::to_value(f.study)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
         .unwrap_or_default();
     match expected.get(c.case.index) {
         None => e(

@@ -527,5 +527,5 @@ fn write_plots(
         .into_iter()
         .map(|(a, _)| a)
         .collect();
-    crate::report::document::write_artifacts(out, &arts)
+    Ok(crate::report::document::write_artifacts(out, &arts)?)
 }

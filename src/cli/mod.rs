@@ -26,6 +26,20 @@ mod sweep;
 mod twist_derailment;
 mod wagon;
 
+pub(crate) use crate::output::explain_nulls;
+
+/// True when an error chain contains bad user input (exit code 2): an input error itself
+/// or a library error that wraps one.
+pub fn is_input_error(err: &anyhow::Error) -> bool {
+    use crate::error::{InputError, InputErrors};
+    err.chain().any(|e| {
+        e.is::<InputError>()
+            || e.is::<InputErrors>()
+            || e.downcast_ref::<crate::Error>()
+                .is_some_and(crate::Error::is_input)
+    })
+}
+
 /// raildyn: railway vehicle dynamics, from friction dampers to wheel-rail contact.
 #[derive(Debug, Parser)]
 #[command(name = "raildyn", version, about, long_about = None)]
@@ -120,7 +134,7 @@ pub fn main() -> ExitCode {
             // every message, whatever built it, with long numbers in exponent form
             let text = crate::error::readable_numbers(&format!("{err:#}"));
             let _ = writeln!(std::io::stderr(), "raildyn: error: {text}");
-            if crate::error::is_input_error(&err) {
+            if is_input_error(&err) {
                 ExitCode::from(2)
             } else {
                 ExitCode::from(1)
@@ -192,37 +206,6 @@ pub(crate) fn scenario_lookup<'a>(
             .find(|(l, _)| *l == load)
             .map(|(_, s)| s.clone())
             .ok_or_else(|| format!("no scenario for load {load}"))
-    }
-}
-
-/// Give every `null` of a JSON output a reason: each object holding a `null` value gets a
-/// `missing` object naming those keys with `reason` (a value that was not measured is
-/// never printed without saying why).
-pub(crate) fn explain_nulls(v: &mut serde_json::Value, reason: &str) {
-    use serde_json::Value;
-    match v {
-        Value::Object(m) => {
-            let nulls: Vec<String> = m
-                .iter()
-                .filter(|(_, x)| x.is_null())
-                .map(|(k, _)| k.clone())
-                .collect();
-            for x in m.values_mut() {
-                explain_nulls(x, reason);
-            }
-            if !nulls.is_empty() {
-                let mut missing = match m.remove("missing") {
-                    Some(Value::Object(o)) => o,
-                    _ => serde_json::Map::new(),
-                };
-                for k in nulls {
-                    missing.entry(k).or_insert_with(|| reason.into());
-                }
-                m.insert("missing".into(), Value::Object(missing));
-            }
-        }
-        Value::Array(a) => a.iter_mut().for_each(|x| explain_nulls(x, reason)),
-        _ => {}
     }
 }
 

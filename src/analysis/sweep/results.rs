@@ -107,12 +107,12 @@ pub fn now_utc() -> String {
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs());
-    crate::report::provenance::iso8601(secs)
+    crate::output::iso8601(secs)
 }
 
 /// The manifest of shard `shard` of `sweep`, started now.
 pub fn manifest(sweep: &super::Sweep, shard: ShardId) -> Manifest {
-    let p = crate::report::provenance::Provenance::current();
+    let p = crate::output::Provenance::current();
     Manifest {
         format: SHARD_FORMAT.into(),
         version: VERSION,
@@ -706,6 +706,7 @@ pub fn markdown(m: &Merged) -> String {
 
 /// The headline figure against the first varied column, one line per combination of the
 /// others (`None`: the first column is not numeric or no point has the figure).
+#[cfg(feature = "report")]
 pub fn chart(m: &Merged) -> Option<String> {
     use crate::report::plot::{Chart, Series};
     let (key, label, scale) = headline(&m.analysis);
@@ -746,12 +747,20 @@ pub fn chart(m: &Merged) -> Option<String> {
     c.to_svg().ok()
 }
 
+/// No chart without the `report` feature (it draws the charts).
+#[cfg(not(feature = "report"))]
+pub fn chart(_m: &Merged) -> Option<String> {
+    None
+}
+
 /// Write the merged results into `dir`: `results.json`, `points.csv`, `tables.md` and
 /// `chart.svg` (when there is a chart).
-pub fn write_merged(dir: &Path, m: &Merged) -> anyhow::Result<()> {
-    use crate::report::document::{write_artifacts, Artifact};
+pub fn write_merged(dir: &Path, m: &Merged) -> crate::Result<()> {
+    use crate::output::{write_artifacts, Artifact};
+    let json = serde_json::to_string_pretty(m)
+        .map_err(|e| crate::Error::analysis("sweep results.json", e))?;
     let mut files = vec![
-        Artifact::text("results.json", serde_json::to_string_pretty(m)? + "\n"),
+        Artifact::text("results.json", json + "\n"),
         Artifact::text("points.csv", csv(m)),
         Artifact::text("tables.md", markdown(m)),
     ];

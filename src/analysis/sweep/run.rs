@@ -285,7 +285,7 @@ impl Outcome {
 pub fn run_point(s: &Scenario, analysis: &Analysis) -> Outcome {
     let json = |v: Result<serde_json::Value, serde_json::Error>| match v {
         Ok(mut v) => {
-            crate::cli::explain_nulls(&mut v, "not a finite number");
+            crate::output::explain_nulls(&mut v, "not a finite number");
             Outcome::ok(v)
         }
         Err(e) => Outcome::failed(format!("cannot write the result: {e}")),

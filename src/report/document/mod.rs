@@ -13,24 +13,7 @@ use anyhow::{Context, Result};
 
 pub use table::Table;
 
-/// A file produced for the report (relative name, content).
-#[derive(Debug, Clone)]
-pub struct Artifact {
-    /// File name relative to the output directory (may contain one sub-directory).
-    pub name: String,
-    /// Content.
-    pub content: Vec<u8>,
-}
-
-impl Artifact {
-    /// A text artifact.
-    pub fn text(name: impl Into<String>, content: impl Into<String>) -> Self {
-        Self {
-            name: name.into(),
-            content: content.into().into_bytes(),
-        }
-    }
-}
+pub use crate::output::{check_writable, write_artifacts, Artifact};
 
 /// One block of a section's body. Text may mark code with backticks (`` `raildyn run` ``).
 #[derive(Debug, Clone, PartialEq)]
@@ -174,54 +157,6 @@ pub fn write(dir: &Path, title: &str, intro: &str, sections: &[Section]) -> Resu
     }
     std::fs::rename(&tmp, dir)
         .with_context(|| format!("moving the report into {}", dir.display()))?;
-    Ok(())
-}
-
-/// Check, before any work is done, that results can be written to `dir`: its parent can
-/// be created and written (a probe file is created and removed) and `dir` is not a file.
-/// A failure is bad input (exit 2) naming the folder.
-pub fn check_writable(dir: &Path) -> Result<(), crate::error::InputError> {
-    let name = dir.display().to_string();
-    let bad = |reason: String| crate::error::InputError::new(&name, "--out", reason);
-    if dir.as_os_str().is_empty() {
-        return Err(bad("empty output folder name".into()));
-    }
-    if dir.exists() && !dir.is_dir() {
-        return Err(bad("exists and is not a folder".into()));
-    }
-    let parent = dir
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(parent).map_err(|e| {
-        bad(format!(
-            "cannot create its parent folder {}: {e}",
-            parent.display()
-        ))
-    })?;
-    let probe = parent.join(format!(".raildyn-write-probe-{}", std::process::id()));
-    std::fs::write(&probe, b"")
-        .map_err(|e| bad(format!("cannot write into {}: {e}", parent.display())))?;
-    let _ = std::fs::remove_file(&probe);
-    Ok(())
-}
-
-/// Write loose artifacts into `dir` (created if needed), all rendered beforehand.
-pub fn write_artifacts(dir: &Path, artifacts: &[Artifact]) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    // each file is written to a temporary name and renamed, so none is left half-written
-    for a in artifacts {
-        let p = dir.join(&a.name);
-        if let Some(d) = p.parent() {
-            std::fs::create_dir_all(d)?;
-        }
-        let tmp = p.with_extension(format!(
-            "{}.tmp",
-            p.extension().and_then(|e| e.to_str()).unwrap_or("")
-        ));
-        std::fs::write(&tmp, &a.content).with_context(|| format!("writing {}", tmp.display()))?;
-        std::fs::rename(&tmp, &p).with_context(|| format!("moving {} into place", p.display()))?;
-    }
     Ok(())
 }
 
