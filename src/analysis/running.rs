@@ -18,6 +18,7 @@ use crate::model::schema::{AppliedForceSpec, ModelFile};
 use crate::model::validate;
 use crate::motion::TimeFunction;
 use crate::scenario::{ImpulseShape, InitialCondition, Scenario};
+use crate::side::Side;
 use crate::solver::{
     integrate_monitored, Outcome, SolveError, SolveInfo, StaticInfo, StaticSettings,
 };
@@ -349,6 +350,78 @@ pub struct WheelSummary {
     pub max_y_over_q: f64,
 }
 
+/// How a run ended. Serialised as the word the command line prints: `completed`, or
+/// `failed` for every early stop (the details are in [`RunResult::failure`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunOutcome {
+    /// The run reached its end time.
+    Completed,
+    /// The integrator could not go on at `t` [s]: a step that does not converge, a
+    /// non-finite load (`element` names its force element) or the wall-time bound.
+    Failed {
+        /// Time of the failure [s].
+        t: f64,
+        /// The force element that produced a non-finite load, when one did.
+        element: Option<String>,
+        /// What went wrong.
+        reason: String,
+    },
+    /// The derailment monitor stopped the run at `t` [s]: a wheel climbed past its flange.
+    Derailed {
+        /// Time of the stop [s].
+        t: f64,
+        /// Index of the wheelset that derailed.
+        wheelset: u32,
+        /// Which wheel of it climbed.
+        side: Side,
+    },
+    /// The run stopped at `t` [s] because a wheelset left the lateral range of the profile
+    /// level's contact table (`contact.table_range`), where no contact is known.
+    LeftContactTable {
+        /// Time of the stop [s].
+        t: f64,
+        /// Index of the wheelset.
+        wheelset: u32,
+    },
+}
+
+impl RunOutcome {
+    /// `completed` or `failed`, as in `raildyn run --json`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            RunOutcome::Completed => "completed",
+            _ => "failed",
+        }
+    }
+
+    /// Whether the run reached its end time.
+    pub fn is_completed(&self) -> bool {
+        matches!(self, RunOutcome::Completed)
+    }
+
+    /// Time of an early stop [s] (`None`: the run completed).
+    pub fn stop_time(&self) -> Option<f64> {
+        match self {
+            RunOutcome::Completed => None,
+            RunOutcome::Failed { t, .. }
+            | RunOutcome::Derailed { t, .. }
+            | RunOutcome::LeftContactTable { t, .. } => Some(*t),
+        }
+    }
+}
+
+impl std::fmt::Display for RunOutcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl Serialize for RunOutcome {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.as_str())
+    }
+}
+
 /// Where and why a run stopped early.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Failure {
@@ -399,8 +472,8 @@ pub struct RunResult {
     /// Real-time factor: simulated time over wall time (above 1: faster than real time;
     /// the wall time taken as at least 1 µs) [-].
     pub real_time_factor: f64,
-    /// `completed` or `failed`.
-    pub outcome: String,
+    /// How the run ended (serialised `completed` or `failed`).
+    pub outcome: RunOutcome,
     /// Why the run stopped early.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failure: Option<Failure>,
@@ -418,7 +491,7 @@ pub struct RunResult {
 impl RunResult {
     /// Whether the run reached its end time.
     pub fn completed(&self) -> bool {
-        self.failure.is_none()
+        self.outcome.is_completed()
     }
 
     /// A history group by name.
@@ -545,6 +618,8 @@ pub fn run(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<RunResult, Run
     let clock = Instant::now();
     let mut mws = Workspace::new(sys);
     let mut mdy = vec![0.0; sys.n_states()];
+    // what the monitor stopped the run for (a solver failure leaves it empty)
+    let stop: std::cell::Cell<Option<RunOutcome>> = std::cell::Cell::new(None);
     let mut monitor = |t: f64, state: Option<&[f64]>| -> Option<String> {
         let Some(y) = state else {
             progress(t);
@@ -554,9 +629,13 @@ pub fn run(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<RunResult, Run
         for w in &rs.wheelsets {
             let v = wheel_signals(&rs, &mws, w);
             if v[7] >= 0.5 {
-                let side = if v[0] > 0.0 { "left" } else { "right" };
+                let side = if v[0] > 0.0 { Side::Left } else { Side::Right };
                 // the profile level stops where its contact table ends, not at a flange
                 if let Some((lo, hi)) = profile_table_range(sys, w.element) {
+                    stop.set(Some(RunOutcome::LeftContactTable {
+                        t,
+                        wheelset: w.index,
+                    }));
                     return Some(format!(
                         "wheelset {} left the profile contact table's range (y = {:.1} mm, the table covers {:.1} … {:.1} mm: `contact.table_range`) at t = {t:.4} s, s = {:.2} m",
                         w.index,
@@ -566,6 +645,15 @@ pub fn run(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<RunResult, Run
                         s_at(t)
                     ));
                 }
+                stop.set(Some(RunOutcome::Derailed {
+                    t,
+                    wheelset: w.index,
+                    side,
+                }));
+                let side = match side {
+                    Side::Left => "left",
+                    Side::Right => "right",
+                };
                 return Some(format!(
                     "derailment: wheelset {} {side} wheel past the flange (|y| = {:.1} mm) at t = {t:.4} s, s = {:.2} m",
                     w.index,
@@ -596,6 +684,14 @@ pub fn run(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<RunResult, Run
                 Some(e) => format!("{reason} (element `{e}` produced a non-finite load)"),
                 None => reason.clone(),
             },
+        }),
+    };
+    let outcome = match &run.outcome {
+        Outcome::Completed => RunOutcome::Completed,
+        Outcome::Failed { t, element, reason } => stop.take().unwrap_or(RunOutcome::Failed {
+            t: *t,
+            element: element.clone(),
+            reason: reason.clone(),
         }),
     };
     let (wheelsets, wheels) = summaries(&rs, &histories);
@@ -638,11 +734,7 @@ pub fn run(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<RunResult, Run
         equilibrium_note,
         wall_s,
         real_time_factor: reached / wall_s.max(1e-6),
-        outcome: if failure.is_none() {
-            "completed".into()
-        } else {
-            "failed".into()
-        },
+        outcome,
         failure,
         histories,
         final_state: run.trajectory.y.last().cloned().unwrap_or_default(),
