@@ -333,9 +333,8 @@ pub fn curving_run(
     track_name: &str,
     anc: f64,
     half_wheelbase: f64,
-) -> Result<CurvingResult, String> {
-    let setup =
-        curving_setup(base, track, track_name, anc, half_wheelbase).map_err(|e| e.to_string())?;
+) -> crate::Result<CurvingResult> {
+    let setup = curving_setup(base, track, track_name, anc, half_wheelbase)?;
     run_setup(&setup, &mut |_| {})
 }
 
@@ -344,7 +343,7 @@ pub fn curving_run(
 pub fn run_setup(
     setup: &CurvingSetup,
     progress: &mut dyn FnMut(f64),
-) -> Result<CurvingResult, String> {
+) -> crate::Result<CurvingResult> {
     let s = &setup.scenario;
     let (radius, phi, g, cant_base, anc, half_wheelbase) = (
         setup.radius,
@@ -356,19 +355,23 @@ pub fn run_setup(
     );
     let speed = s.initial_speed();
     let contact_table_yaw_range = s.contact.table_yaw_range.unwrap_or(0.0);
-    let r = run(s, progress).map_err(|e| e.to_string())?;
+    let r = run(s, progress)?;
     if let Some(f) = &r.failure {
-        return Err(format!(
-            "the run failed at t = {:.3} s, s = {:.1} m: {}",
-            f.t, f.s, f.reason
+        return Err(crate::Error::analysis(
+            format!("curving run {}", s.name),
+            format!(
+                "the run failed at t = {:.3} s, s = {:.1} m: {}",
+                f.t, f.s, f.reason
+            ),
         ));
     }
     let (quasi, quasi_static_note) = match quasi_static(s, &r) {
         Ok(q) => (q, None),
         Err(e) => (Vec::new(), Some(e)),
     };
-    let hw = r.history("wheels").ok_or("no wheel history")?;
-    let hs = r.history("wheelsets").ok_or("no wheelset history")?;
+    let missing = |h: &str| crate::Error::analysis("curving run", format!("no {h} history"));
+    let hw = r.history("wheels").ok_or_else(|| missing("wheel"))?;
+    let hs = r.history("wheelsets").ok_or_else(|| missing("wheelset"))?;
     let s_col = hw.column(1);
     let col = |h: &super::running::History, name: &str| h.index(name).map(|k| h.column(k));
     // static axle loads: the t = 0 wheel loads scaled to the static sum

@@ -98,7 +98,7 @@ impl Row {
 }
 
 /// A finished run or why it failed.
-pub type Outcome = (Run, Result<CurvingResult, String>);
+pub type Outcome = (Run, crate::Result<CurvingResult>);
 
 /// Run every case in parallel; `base(load)` is the load case's scenario.
 pub fn run_all(
@@ -109,12 +109,13 @@ pub fn run_all(
     runs()
         .into_par_iter()
         .map(|run| {
-            let res = base(run.load).and_then(|b| {
-                let name = format!("curve_r{:.0}", run.radius_m);
-                let track =
-                    crate::track::geometry_file::embedded(&name).map_err(|e| e.to_string())?;
-                curving_run(&run.level.apply(&b), track, &name, 0.6, half_wheelbase)
-            });
+            let res = base(run.load)
+                .map_err(|e| crate::Error::analysis("curving study", e))
+                .and_then(|b| {
+                    let name = format!("curve_r{:.0}", run.radius_m);
+                    let track = crate::track::geometry_file::embedded(&name)?;
+                    curving_run(&run.level.apply(&b), track, &name, 0.6, half_wheelbase)
+                });
             done();
             (run, res)
         })

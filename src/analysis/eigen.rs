@@ -223,10 +223,10 @@ pub struct EigenResult {
 pub fn scenario_modes(
     s: &crate::scenario::Scenario,
     friction: FrictionTreatment,
-) -> Result<EigenResult, String> {
+) -> crate::Result<EigenResult> {
     let mut s = s.clone();
     s.impulse = None;
-    let rs = crate::analysis::running::build(&s).map_err(|e| e.to_string())?;
+    let rs = crate::analysis::running::build(&s)?;
     let mut sys = rs.system;
     if friction == FrictionTreatment::Removed {
         remove_friction(&mut sys);
@@ -235,7 +235,7 @@ pub fn scenario_modes(
         &sys,
         &crate::solver::StaticSettings::default(),
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| crate::Error::analysis("eigen analysis: equilibrium on the track", e))?;
     let run = crate::solver::integrate(
         &sys,
         &y0,
@@ -250,18 +250,20 @@ pub fn scenario_modes(
         .last()
         .filter(|_| matches!(run.outcome, crate::solver::Outcome::Completed))
         .ok_or_else(|| match &run.outcome {
-            crate::solver::Outcome::Failed { t, element, reason } => format!(
-                "the settling run failed at t = {t:.4} s: {reason}{}",
-                element
-                    .as_ref()
-                    .map(|e| format!(" (element `{e}`)"))
-                    .unwrap_or_default()
-            ),
-            crate::solver::Outcome::Completed => "the settling run recorded no state".into(),
+            crate::solver::Outcome::Failed { t, element, reason } => {
+                crate::Error::from(crate::solver::SolveError {
+                    t: *t,
+                    element: element.clone(),
+                    reason: format!("the settling run before the linearisation: {reason}"),
+                })
+            }
+            crate::solver::Outcome::Completed => {
+                crate::Error::analysis("eigen analysis", "the settling run recorded no state")
+            }
         })?
         .to_vec();
     let a = linearise(&sys, SETTLE_TIME, &y);
-    let modes = modes(&sys, &a).map_err(|e| e.to_string())?;
+    let modes = modes(&sys, &a)?;
     let hunting = least_damped_hunting(&modes).cloned();
     Ok(EigenResult {
         speed_m_s: s.initial_speed(),

@@ -155,9 +155,9 @@ pub fn setup(s: Scenario) -> CurvingSetup {
 }
 
 /// Run one case from its embedded scenario; `progress` gets the simulated time.
-pub fn run_case(case: &Case, progress: &mut dyn FnMut(f64)) -> Result<CaseResult, String> {
+pub fn run_case(case: &Case, progress: &mut dyn FnMut(f64)) -> crate::Result<CaseResult> {
     let name = case.scenario_name();
-    let s = embedded(&name).map_err(|e| e.to_string())?;
+    let s = embedded(&name)?;
     run_scenario(case.clone(), &name, s, progress)
 }
 
@@ -167,7 +167,7 @@ pub fn run_scenario(
     name: &str,
     s: Scenario,
     progress: &mut dyn FnMut(f64),
-) -> Result<CaseResult, String> {
+) -> crate::Result<CaseResult> {
     // each wheelset's distance ahead of the vehicle's reference point (design x)
     let offsets: Vec<(u32, f64)> = s
         .vehicle
@@ -180,7 +180,9 @@ pub fn run_scenario(
         })
         .collect();
     let c = run_setup(&setup(s), progress)?;
-    let hw = c.run.history("wheels").ok_or("no wheel history")?;
+    let hw = c.run.history("wheels").ok_or_else(|| {
+        crate::Error::analysis(format!("twist derailment {name}"), "no wheel history")
+    })?;
     let s_col = hw.column(1);
     let col = |name: &str| hw.index(name).map(|k| hw.column(k)).unwrap_or_default();
     // static loads: the t = 0 loads scaled to the static sum (as the curving figures)
@@ -231,7 +233,12 @@ pub fn run_scenario(
         .iter()
         .find(|w| w.wheel == "11")
         .cloned()
-        .ok_or("no wheel 11")?;
+        .ok_or_else(|| {
+            crate::Error::analysis(
+                format!("twist derailment {name}"),
+                "the vehicle has no wheel 11 (leading wheelset, right wheel)",
+            )
+        })?;
     Ok(CaseResult {
         case,
         scenario: name.to_string(),

@@ -115,7 +115,7 @@ fn run_tables(a: &Args) -> Result<ExitCode> {
         .iter()
         .map(|(r, res)| match res {
             Ok(c) => serde_json::json!({"run": r, "result": c}),
-            Err(e) => serde_json::json!({"run": r, "error": e}),
+            Err(e) => serde_json::json!({"run": r, "error": e.to_string()}),
         })
         .collect();
     let j = serde_json::json!({"tables": rows, "runs": runs});

@@ -344,7 +344,7 @@ pub fn run_point(s: &Scenario, analysis: &Analysis) -> Outcome {
             c.half_wheelbase_m,
         ) {
             Ok(r) => json(serde_json::to_value(&r)),
-            Err(e) => Outcome::failed(e),
+            Err(e) => Outcome::failed(e.to_string()),
         },
         Analysis::Eigen(g) => {
             use crate::analysis::eigen::{
@@ -356,7 +356,7 @@ pub fn run_point(s: &Scenario, analysis: &Analysis) -> Outcome {
             };
             let modes = match scenario_modes(s, f) {
                 Ok(m) => m,
-                Err(e) => return Outcome::failed(e),
+                Err(e) => return Outcome::failed(e.to_string()),
             };
             let mut v = match serde_json::to_value(&modes) {
                 Ok(v) => v,
