@@ -261,11 +261,11 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
     sections.push(stages.run("wheel-rail contact: conicity", || {
         let study = s1002_uic60_study().context("S1002/UIC60 equivalent conicity study")?;
         let cases = en15302_reference_cases().context("EN 15302 Annex E reference cases")?;
-        ContactComparison {
+        Ok(ContactComparison {
             study: &study,
             cases: &cases,
         }
-        .section()
+        .section()?)
     })?);
     sections.push(stages.run("wheel-rail contact: geometry", || {
         use crate::contact::conicity::{STUDY_DY, STUDY_Y_MAX};
@@ -279,13 +279,15 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
         )?;
         let table = ContactGeometryTable::build(&pair, STUDY_Y_MAX, STUDY_DY)
             .context("S1002/UIC60 contact geometry table")?;
-        crate::report::geometry::geometry_section(&pair, &table)
+        Ok(crate::report::geometry::geometry_section(&pair, &table)?)
     })?);
-    sections.push(stages.run("creep forces", crate::report::creep::creep_section)?);
     sections.push(stages.run(
-        "track irregularities",
-        crate::report::track::irregularity_section,
+        "creep forces",
+        || Ok(crate::report::creep::creep_section()?),
     )?);
+    sections.push(stages.run("track irregularities", || {
+        Ok(crate::report::track::irregularity_section()?)
+    })?);
     let (study_result, study_file) = if run_study_here {
         let (r, f) = stages.run(
             "stability study (every case, about 4½ min on 2 cores)",

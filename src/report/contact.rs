@@ -1,7 +1,7 @@
 //! Rendering of the wheel–rail contact results: equivalent conicity of S1002 on 60E1 1:40
 //! (table, Δr and tan γe charts, CSV) and the EN 15302 Annex E validation. Reads results only.
 
-use anyhow::Result;
+use crate::Result;
 
 use super::document::{Artifact, Section, Table};
 use super::plot::{Chart, Series};

@@ -2,7 +2,7 @@
 //! traction bounds, Shen–Hedrick–Elkins, Polach) on one contact ellipse: the chart an
 //! engineer compares laws with. Reads results only.
 
-use anyhow::Result;
+use crate::Result;
 
 use super::document::{Artifact, Section};
 use super::plot::{Chart, Series};

@@ -2,7 +2,7 @@
 //! profiles (equal axis scales), rolling radii and their difference against y, contact
 //! angles against y. Used by `raildyn conicity --out` and the report. Reads results only.
 
-use anyhow::Result;
+use crate::Result;
 
 use super::document::{Artifact, Section};
 use super::plot::{Chart, Series};

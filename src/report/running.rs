@@ -5,7 +5,7 @@
 //! curve radius. Every figure is computed here, or read from the given study result; none
 //! is typed in.
 
-use anyhow::{anyhow, Result};
+use crate::{Error, Result};
 
 use super::document::{Artifact, Section, Table};
 use super::plot::{Chart, Series};
@@ -39,11 +39,13 @@ fn history(base: &Scenario, speed: f64) -> Result<Vec<(f64, f64)>> {
     let mut s = base.clone();
     s.speed = SpeedProfile::Constant { speed };
     s.duration = 8.0;
-    let r = crate::analysis::running::run(&s, &mut |_| {}).map_err(|e| anyhow!("{e}"))?;
+    let r = crate::analysis::running::run(&s, &mut |_| {})?;
     let h = r
         .history("wheelsets")
-        .ok_or_else(|| anyhow!("no history"))?;
-    let k = h.index("y1_m").ok_or_else(|| anyhow!("no y1"))?;
+        .ok_or_else(|| Error::analysis("report run", "no history"))?;
+    let k = h
+        .index("y1_m")
+        .ok_or_else(|| Error::analysis("report run", "no y1 column"))?;
     Ok(h.column(1)
         .into_iter()
         .zip(h.column(k))
@@ -68,14 +70,12 @@ pub fn stability_section(study: Option<&super::stability::StudyResult>) -> Resul
         loads
             .par_iter()
             .map(|l| {
-                let base =
-                    scenario::embedded(&format!("y25_{l}_straight")).map_err(|e| e.to_string())?;
+                let base = scenario::embedded(&format!("y25_{l}_straight"))?;
                 let r = scenario_critical_speed(&base, &st, false, &|_, _| {})
                     .map_err(|e| e.to_string());
-                Ok::<_, String>((base, r))
+                Ok::<_, crate::Error>((base, r))
             })
-            .collect::<Result<Vec<_>, String>>()
-            .map_err(|e| anyhow!(e))?
+            .collect::<Result<Vec<_>>>()?
     };
     let mut t = Table::new(&[
         "load",
@@ -164,7 +164,7 @@ fn locus_figures(sec: &mut Section, base: &Scenario, load: &str) -> Result<()> {
         let v = 5.0 * f64::from(k);
         let mut s = base.clone();
         s.speed = SpeedProfile::Constant { speed: v };
-        let r = scenario_modes(&s, FrictionTreatment::Viscous).map_err(|e| anyhow!(e))?;
+        let r = scenario_modes(&s, FrictionTreatment::Viscous)?;
         let pts: Vec<(f64, f64)> = r
             .modes
             .iter()

@@ -5,7 +5,7 @@
 //! bifurcation diagram (the final amplitude of every run of the baseline searches against
 //! speed). Reads results only.
 
-use anyhow::Result;
+use crate::Result;
 use serde_json::Value;
 
 use super::document::{pct, Artifact, Section, Table};

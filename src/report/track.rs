@@ -2,7 +2,7 @@
 //! PSD of synthesised alignment and level against the ERRI B176 target spectra, for both
 //! levels, on logarithmic axes. Computed from the running synthesis, not typed in.
 
-use anyhow::{anyhow, Result};
+use crate::{Error, Result};
 
 use super::document::{Artifact, Section};
 use super::plot::{Chart, Series};
@@ -28,7 +28,7 @@ pub fn irregularity_section() -> Result<Section> {
         let spec = SynthesisSpec::new(level, SEED, LENGTH);
         let p = spec
             .synthesize("<report>")
-            .map_err(|e| anyhow!("synthesis of {level:?}: {e}"))?;
+            .map_err(|e| Error::analysis(format!("synthesis of {level:?}"), e))?;
         profiles.push((spec, p));
     }
     let (spec0, _) = &profiles[0];
@@ -59,8 +59,12 @@ pub fn irregularity_section() -> Result<Section> {
         .log_log();
         for (k, ((level, label), (spec, profile))) in levels.iter().zip(&profiles).enumerate() {
             let (_, x) = profile.samples(channel);
-            let est = welch(x, spec.step, SEGMENT)
-                .ok_or_else(|| anyhow!("the synthesis is shorter than one Welch segment"))?;
+            let est = welch(x, spec.step, SEGMENT).ok_or_else(|| {
+                Error::analysis(
+                    "irregularity PSD",
+                    "the synthesis is shorter than one Welch segment",
+                )
+            })?;
             let two_pi = 2.0 * std::f64::consts::PI;
             let band = (two_pi / spec.wavelength_max, two_pi / spec.wavelength_min);
             let pts: Vec<(f64, f64)> = est

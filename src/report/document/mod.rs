@@ -9,7 +9,7 @@ mod table;
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use crate::{Error, Result};
 
 pub use table::Table;
 
@@ -130,19 +130,21 @@ pub fn write(dir: &Path, title: &str, intro: &str, sections: &[Section]) -> Resu
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(parent).with_context(|| format!("creating {}", parent.display()))?;
+    std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
     let tmp = parent.join(format!(
         ".{}.tmp-{}",
         dir.file_name().and_then(|n| n.to_str()).unwrap_or("report"),
         std::process::id()
     ));
     if tmp.exists() {
-        std::fs::remove_dir_all(&tmp).with_context(|| format!("clearing {}", tmp.display()))?;
+        std::fs::remove_dir_all(&tmp).map_err(|e| Error::io(&tmp, e))?;
     }
-    std::fs::create_dir_all(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+    std::fs::create_dir_all(&tmp).map_err(|e| Error::io(&tmp, e))?;
     let result = (|| -> Result<()> {
-        std::fs::write(tmp.join("index.html"), &html)?;
-        std::fs::write(tmp.join("README.md"), &md)?;
+        for (name, text) in [("index.html", &html), ("README.md", &md)] {
+            let p = tmp.join(name);
+            std::fs::write(&p, text).map_err(|e| Error::io(&p, e))?;
+        }
         for s in sections {
             write_artifacts(&tmp, &s.artifacts)?;
         }
@@ -153,10 +155,9 @@ pub fn write(dir: &Path, title: &str, intro: &str, sections: &[Section]) -> Resu
         return Err(e);
     }
     if dir.exists() {
-        std::fs::remove_dir_all(dir).with_context(|| format!("replacing {}", dir.display()))?;
+        std::fs::remove_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     }
-    std::fs::rename(&tmp, dir)
-        .with_context(|| format!("moving the report into {}", dir.display()))?;
+    std::fs::rename(&tmp, dir).map_err(|e| Error::io(dir, e))?;
     Ok(())
 }
 

@@ -12,7 +12,7 @@ mod render;
 use std::path::Path;
 use std::sync::Once;
 
-use anyhow::{anyhow, Context, Result};
+use crate::{Error, Result};
 use plotters::style::FontStyle;
 
 pub use layout::{text_width, tick_label, wrap};
@@ -262,7 +262,10 @@ impl Chart {
             }
         }
         if !xmin.is_finite() {
-            return Err(anyhow!("chart `{}` has no finite data", self.title));
+            return Err(Error::analysis(
+                format!("chart `{}`", self.title),
+                "no finite data",
+            ));
         }
         let pad = |lo: f64, hi: f64, log: bool| {
             if log {
@@ -309,7 +312,7 @@ impl Chart {
     /// Render and write the chart to `path` (SVG).
     pub fn write_svg(&self, path: &Path) -> Result<()> {
         let svg = self.to_svg()?;
-        std::fs::write(path, svg).with_context(|| format!("writing chart {}", path.display()))
+        std::fs::write(path, svg).map_err(|e| Error::io(path, e))
     }
 }
 

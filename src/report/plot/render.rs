@@ -2,7 +2,7 @@
 //! legend band below the plot, so that neither title nor legend can cover or leave the
 //! picture.
 
-use anyhow::{anyhow, Result};
+use crate::{Error, Result};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -28,8 +28,8 @@ const SAMPLE: u32 = 40;
 /// `sans-serif` with a font up to about a tenth wider than the embedded one measured here.
 const FILL: f64 = 0.88;
 
-fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("{e:?}")
+fn err<E: std::fmt::Debug>(e: E) -> Error {
+    Error::analysis("chart rendering", format!("{e:?}"))
 }
 
 /// One legend entry: its label's lines, how its series is drawn, its colour.
