@@ -203,7 +203,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let (text, format) = match a.format {
         Format::Raildyn => (
             table_file::write(&table, &description)
-                .map_err(|r| InputError::new(CMD, "--format", r))?,
+                .map_err(|r| InputError::new(CMD, "--format", r.to_string()))?,
             "raildyn",
         ),
         Format::Rsgeo => {
@@ -240,7 +240,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
                         a.shear_modulus, a.poisson
                     ),
                 )
-                .map_err(|r| InputError::new(CMD, "--format", r))?,
+                .map_err(|r| InputError::new(CMD, "--format", r.to_string()))?,
                 "rsgeo",
             )
         }

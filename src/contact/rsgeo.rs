@@ -39,6 +39,7 @@ use super::kalker::kalker_coefficients;
 use super::patch_table::{
     PatchPoint, PatchSet, ProfileContactTable, WheelsetPatches, MAX_NODES, MAX_PATCHES,
 };
+use super::table_file::ExportError;
 use super::tangential::Material;
 use crate::error::InputError;
 
@@ -363,12 +364,14 @@ pub fn export(
     load: f64,
     material: &Material,
     comment: &str,
-) -> Result<String, String> {
+) -> Result<String, ExportError> {
     if table.shape().1 != 1 {
-        return Err("an RSGEO table is in y only (table_yaw_range = 0)".into());
+        return Err(ExportError::InYaw {
+            yaw_rows: table.shape().1,
+        });
     }
     if !(load > 0.0 && load.is_finite()) {
-        return Err(format!("the reference load must be positive, got {load}"));
+        return Err(ExportError::BadLoad(load));
     }
     let e_star = material.contact_modulus();
     let comment: String = comment
@@ -383,15 +386,11 @@ pub fn export(
         .join("\t");
     out += "\n";
     for e in table.entries() {
-        let p = e
-            .left
-            .primary()
-            .ok_or_else(|| format!("no left contact at y = {:e} m", e.y))?;
+        let p = e.left.primary().ok_or(ExportError::NoLeftContact(e.y))?;
         let shape = HertzShape::new(
             p.a_sum.max(super::patch_table::MIN_CURVATURE_SUM),
             p.b_sum.max(super::patch_table::MIN_CURVATURE_SUM),
-        )
-        .map_err(|x| x.to_string())?;
+        )?;
         let h = shape.contact(load, material);
         let k = kalker_coefficients(h.a, h.b, material.poisson_ratio);
         let q0 = if p.hertz_coefficient > 0.0 {

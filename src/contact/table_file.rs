@@ -93,14 +93,32 @@ fn patch_values(p: &PatchPoint) -> [f64; 14] {
     ]
 }
 
+/// Why a contact table cannot be written as a file (raildyn's format or RSGEO).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExportError {
+    /// The table has yaw rows; a table file holds a table in y only.
+    #[error("the table has {yaw_rows} yaw rows: a contact-table file holds a table in y only (table_yaw_range = 0)")]
+    InYaw {
+        /// Number of yaw rows of the table.
+        yaw_rows: usize,
+    },
+    /// The reference load of an RSGEO export is not positive [N].
+    #[error("the reference load must be positive, got {0}")]
+    BadLoad(f64),
+    /// A node without a contact on the left wheel (RSGEO is single-point, left wheel).
+    #[error("no left contact at y = {0:e} m")]
+    NoLeftContact(f64),
+    /// No Hertz ellipse for the contact's curvatures.
+    #[error(transparent)]
+    Hertz(#[from] super::hertz::HertzError),
+}
+
 /// The table as version-1 text; `description` is one line of free text (line breaks
 /// become spaces). Refuses a table in yaw (only the ψ = 0 row would be written).
-pub fn write(table: &ProfileContactTable, description: &str) -> Result<String, String> {
+pub fn write(table: &ProfileContactTable, description: &str) -> Result<String, ExportError> {
     let (n, n_yaw) = table.shape();
     if n_yaw != 1 {
-        return Err(format!(
-            "the table has {n_yaw} yaw rows: a contact-table file holds a table in y only (table_yaw_range = 0)"
-        ));
+        return Err(ExportError::InYaw { yaw_rows: n_yaw });
     }
     let description: String = description
         .chars()

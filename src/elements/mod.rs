@@ -35,7 +35,7 @@ pub use coupling::{Coupling, CouplingSpec, CouplingType};
 pub use friction_spring::{FrictionSpring, FrictionSpringSpec, FrictionSpringType};
 pub use friction_surface::{FrictionSurface, FrictionSurfaceSpec, FrictionSurfaceType, NormalLoad};
 pub use joint::{Joint, JointKind, JointKindSpec, JointSpec, JointType};
-pub use table_spring::{TableSpring, TableSpringSpec, TableSpringType};
+pub use table_spring::{TableSpring, TableSpringError, TableSpringSpec, TableSpringType};
 pub use wheel_rail::{WheelRail, WheelRailSpec, WheelRailType};
 
 use crate::bodies::MarkerState;

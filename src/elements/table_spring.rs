@@ -20,23 +20,40 @@ pub struct TableSpring {
     pub damping: f64,
 }
 
+/// Why a force table cannot make a spring.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TableSpringError {
+    /// Fewer than two points.
+    #[error("needs at least two points")]
+    TooFewPoints,
+    /// A compression or force that is NaN or infinite.
+    #[error("points must be finite")]
+    NotFinite,
+    /// Compressions that do not increase strictly.
+    #[error("compression values must increase strictly")]
+    NotIncreasing,
+    /// A damping coefficient that is negative or not finite [N·s/m].
+    #[error("damping must be finite and >= 0, got {0}")]
+    BadDamping(f64),
+}
+
 impl TableSpring {
     /// Build from (compression, force) points; `Err` names what is wrong.
-    pub fn new(points: &[[f64; 2]], damping: f64) -> Result<Self, String> {
+    pub fn new(points: &[[f64; 2]], damping: f64) -> Result<Self, TableSpringError> {
         if points.len() < 2 {
-            return Err("needs at least two points".into());
+            return Err(TableSpringError::TooFewPoints);
         }
         if points
             .iter()
             .any(|p| !p[0].is_finite() || !p[1].is_finite())
         {
-            return Err("points must be finite".into());
+            return Err(TableSpringError::NotFinite);
         }
         if points.windows(2).any(|w| w[1][0] <= w[0][0]) {
-            return Err("compression values must increase strictly".into());
+            return Err(TableSpringError::NotIncreasing);
         }
         if !damping.is_finite() || damping < 0.0 {
-            return Err(format!("damping must be finite and >= 0, got {damping}"));
+            return Err(TableSpringError::BadDamping(damping));
         }
         let compression: Vec<f64> = points.iter().map(|p| p[0]).collect();
         let force: Vec<f64> = points.iter().map(|p| p[1]).collect();
@@ -172,8 +189,12 @@ impl ElementSpec for TableSpringSpec {
         let damping = cx.or("damping", p.damping, 0.0, Damping);
         match TableSpring::new(&points, damping) {
             Ok(t) => Some(super::Element::TableSpring(t)),
-            Err(reason) => {
-                cx.err("points", reason);
+            Err(e @ TableSpringError::BadDamping(_)) => {
+                cx.err("damping", e.to_string());
+                None
+            }
+            Err(e) => {
+                cx.err("points", e.to_string());
                 None
             }
         }

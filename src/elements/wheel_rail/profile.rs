@@ -14,6 +14,7 @@ use crate::contact::rail_60e1::rail_60e1;
 use crate::contact::s1002::s1002;
 use crate::contact::table_file;
 use crate::contact::track_setup::{RailInclination, TrackSetup};
+use crate::error::InputError;
 
 /// What identifies a profile table (the cache key).
 #[derive(Debug, Clone, PartialEq)]
@@ -55,7 +56,7 @@ pub fn resolve(file: &str, name: &str) -> PathBuf {
 /// The profile named `name` (built-in `S1002`, `UIC60`/`60E1`, or a file relative to
 /// `file`'s directory); the error says why it could not be read and names the file by
 /// its path.
-pub fn profile(file: &str, name: &str, kind: ProfileKind) -> Result<Profile, String> {
+pub fn profile(file: &str, name: &str, kind: ProfileKind) -> Result<Profile, InputError> {
     let builtin = match kind {
         ProfileKind::Wheel => name.eq_ignore_ascii_case("s1002").then(s1002),
         ProfileKind::Rail => (name.eq_ignore_ascii_case("uic60")
@@ -64,8 +65,7 @@ pub fn profile(file: &str, name: &str, kind: ProfileKind) -> Result<Profile, Str
     };
     match builtin {
         Some(p) => Ok(p),
-        None => load_profile(&resolve(file, name), kind, Smoothing::default())
-            .map_err(|e| e.to_string()),
+        None => load_profile(&resolve(file, name), kind, Smoothing::default()),
     }
 }
 
@@ -104,8 +104,10 @@ fn origin(file: &str, name: &str, p: &Profile) -> String {
 /// Build the table for `spec` (profiles relative to `file`).
 fn build_table(file: &str, spec: &ProfileSpec) -> Result<ProfileContactTable, TableError> {
     let fail = |field: &'static str| move |reason: String| TableError { field, reason };
-    let wheel = profile(file, &spec.wheel, ProfileKind::Wheel).map_err(fail("wheel_profile"))?;
-    let rail = profile(file, &spec.rail, ProfileKind::Rail).map_err(fail("rail_profile"))?;
+    let read =
+        |name: &str, kind, field| profile(file, name, kind).map_err(|e| fail(field)(e.to_string()));
+    let wheel = read(&spec.wheel, ProfileKind::Wheel, "wheel_profile")?;
+    let rail = read(&spec.rail, ProfileKind::Rail, "rail_profile")?;
     let inclination =
         RailInclination::parse(&spec.inclination).map_err(fail("rail_inclination"))?;
     let setup = TrackSetup {
