@@ -297,3 +297,33 @@ pub fn flags_markdown() -> String {
     }
     md
 }
+
+#[cfg(test)]
+mod tests {
+    use super::is_input_error;
+    use crate::analysis::running::RunError;
+    use crate::error::{InputError, InputErrors};
+
+    /// Catches bad input that would exit with 1 instead of 2 once it travels inside the
+    /// library's error (directly, wrapped by a run error, or under added context), and a
+    /// solver failure that would count as bad input.
+    #[test]
+    fn wrapped_input_errors_exit_as_bad_input() {
+        let input = InputError::new("m.toml", "body[2].mass", "must be positive, got -3");
+        let plain: anyhow::Error = input.clone().into();
+        assert!(is_input_error(&plain.context("loading model")));
+        let lib: anyhow::Error = crate::Error::from(input.clone()).into();
+        assert!(is_input_error(&lib.context("running")));
+        let run: anyhow::Error =
+            crate::Error::from(RunError::Input(InputErrors(vec![input]))).into();
+        assert!(is_input_error(&run));
+        let solve: anyhow::Error = crate::Error::from(crate::solver::SolveError {
+            t: 0.5,
+            element: None,
+            reason: "step size too small".into(),
+        })
+        .into();
+        assert!(!is_input_error(&solve));
+        assert!(!is_input_error(&anyhow::anyhow!("solver diverged")));
+    }
+}
