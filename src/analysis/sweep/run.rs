@@ -285,7 +285,7 @@ impl Outcome {
 pub fn run_point(s: &Scenario, analysis: &Analysis) -> Outcome {
     let json = |v: Result<serde_json::Value, serde_json::Error>| match v {
         Ok(mut v) => {
-            crate::cli::explain_nulls(&mut v, "not a finite number");
+            crate::output::explain_nulls(&mut v, "not a finite number");
             Outcome::ok(v)
         }
         Err(e) => Outcome::failed(format!("cannot write the result: {e}")),
@@ -344,7 +344,7 @@ pub fn run_point(s: &Scenario, analysis: &Analysis) -> Outcome {
             c.half_wheelbase_m,
         ) {
             Ok(r) => json(serde_json::to_value(&r)),
-            Err(e) => Outcome::failed(e),
+            Err(e) => Outcome::failed(e.to_string()),
         },
         Analysis::Eigen(g) => {
             use crate::analysis::eigen::{
@@ -356,7 +356,7 @@ pub fn run_point(s: &Scenario, analysis: &Analysis) -> Outcome {
             };
             let modes = match scenario_modes(s, f) {
                 Ok(m) => m,
-                Err(e) => return Outcome::failed(e),
+                Err(e) => return Outcome::failed(e.to_string()),
             };
             let mut v = match serde_json::to_value(&modes) {
                 Ok(v) => v,
