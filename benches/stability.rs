@@ -66,7 +66,9 @@ fn bench(c: &mut Criterion) {
             .iter()
             .find(|(l, _)| *l == load)
             .map(|(_, s)| s.clone())
-            .ok_or_else(|| format!("no load case {load}"))
+            .ok_or_else(|| {
+                raildyn::Error::analysis("stability study", format!("no load case {load}"))
+            })
     };
     let settings = StudySettings {
         search: SearchSettings { start: 40.0, ..st },
@@ -77,7 +79,7 @@ fn bench(c: &mut Criterion) {
         studies.push(("study_all", Study::All));
     }
     for (name, which) in studies {
-        let cases = study::cases(which, &["tare", "laden"]);
+        let cases = study::cases(which, &raildyn::analysis::LoadCase::ALL).unwrap();
         g.bench_function(name, |b| {
             b.iter(|| black_box(study::run_cases(&cases, &base, &settings, &|_| {}).len()))
         });

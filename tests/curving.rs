@@ -161,7 +161,7 @@ fn study_tables_keep_the_seed_trends() {
     // flange force has no flange position
     let tare60 = out
         .iter()
-        .find(|(r, _)| r.load == "tare" && r.radius_m == 60.0)
+        .find(|(r, _)| r.load == raildyn::analysis::LoadCase::Tare && r.radius_m == 60.0)
         .and_then(|(_, r)| r.as_ref().ok())
         .unwrap();
     let lead = tare60

@@ -707,7 +707,7 @@ fn study_settings(duration: f64) -> raildyn::analysis::study_file::FileSettings 
     use raildyn::analysis::stability_study::{Study, StudySettings};
     raildyn::analysis::study_file::FileSettings::new(
         Study::Friction,
-        &["tare"],
+        &[raildyn::analysis::LoadCase::Tare],
         StudySettings {
             search: SearchSettings {
                 wheelset: 1,
@@ -730,7 +730,7 @@ fn study_settings(duration: f64) -> raildyn::analysis::study_file::FileSettings 
 /// Case `index` of the friction study on the tare wagon with a critical speed.
 fn study_case(index: usize, speed: f64) -> raildyn::analysis::stability_study::CaseResult {
     use raildyn::analysis::stability_study::{cases, CaseResult, Study};
-    let case = cases(Study::Friction, &["tare"])[index].clone();
+    let case = cases(Study::Friction, &[raildyn::analysis::LoadCase::Tare]).unwrap()[index].clone();
     CaseResult {
         deviation: case.seed_m_s.map(|s| (speed - s) / s),
         case,

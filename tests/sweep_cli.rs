@@ -412,3 +412,194 @@ anc_m_s2 = 0.6
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The figures of a slant result that a sweep point and `raildyn slant` must share (the
+/// model's source, the seed's comparison and the null explanations aside).
+const SLANT_FIGURES: &[&str] = &[
+    "wheels",
+    "q0_n",
+    "q_anc_n",
+    "q1_n",
+    "q2_n",
+    "q1_quasi_static_n",
+    "q2_quasi_static_n",
+    "dq_ratio",
+    "dq_total_ratio",
+    "runs",
+    "completed",
+    "settled",
+    "frame",
+];
+
+/// Catches a slant point that tests another model or other settings than `raildyn slant`
+/// on the same edited model (its figures must be identical), slant figures missing from
+/// the merged CSV, and a slant that does not respond to the primary springs as the physics
+/// says: under the bogie twist a stiffer primary spring unloads the lowered wheel more
+/// (ΔQ ≈ k_z·Δz for a rigid frame), every ΔQ/Q0 stays a fraction of Q0 in (−1, 1), and the
+/// most unloaded wheel is unloaded (ΔQ/Q0 > 0).
+#[test]
+fn a_slant_point_is_the_slant_test_of_its_edited_model() {
+    let d = temp_dir("sweep-slant");
+    let kz = [450e3, 655e3];
+    let file = write(
+        &d,
+        "slant.toml",
+        &format!(
+            r#"
+[sweep]
+name = "slant_primary_kz"
+scenario = "y25_tare_straight"
+
+[[parameter]]
+name = "primary_kz"
+path = "axlebox_lenoir_type.y25.kz"
+values = [{:.1}, {:.1}]
+
+[analysis]
+kind = "slant"
+reduced = true
+"#,
+            kz[0], kz[1]
+        ),
+    );
+    let out = d.join("out");
+    ok(
+        sweep(&[&file, "--out", out.to_str().unwrap()]),
+        "slant sweep",
+    );
+    let r = results(&out);
+    let points = figures(&r);
+    assert_eq!(points.len(), 2);
+    let mut worst = Vec::new();
+    for ((values, status, result), k) in points.iter().zip(kz) {
+        assert_eq!(status, "ok", "{values}: {result}");
+        let model = write(
+            &d,
+            &format!("y25_kz_{k}.toml"),
+            &format!("extends = \"y25_tare\"\n\n[axlebox_lenoir_type.y25]\nkz = {k:.1}\n"),
+        );
+        let o = raildyn()
+            .args(["slant", "--reduced", "--json", "--model", &model])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "raildyn slant: {}", stderr(&o));
+        let cli: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        for key in SLANT_FIGURES {
+            assert_eq!(result[key], cli[key], "{key} at kz = {k}");
+        }
+        let q1: Vec<f64> = result["dq_ratio"]["q1"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert_eq!(q1.len(), 8);
+        assert!(q1.iter().all(|x| x.abs() < 1.0), "{q1:?}");
+        let max = q1.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        assert!(max > 0.0, "{q1:?}");
+        worst.push(max);
+    }
+    assert!(
+        worst[1] > worst[0],
+        "a stiffer primary spring must unload more under the bogie twist: {worst:?}"
+    );
+    let csv = std::fs::read_to_string(out.join("points.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    for col in ["primary_kz", "dq_ratio.q1.1", "dq_total_ratio.8", "q0_n.1"] {
+        assert!(header.split(',').any(|c| c == col), "{col}: {header}");
+    }
+}
+
+/// A one-case study file of the user's: the sidebearer pads' shear stiffness on the tare
+/// wagon, as a named variant.
+const USER_STUDY: &str = r#"
+[study]
+name = "my_ky"
+reading = "eq15"
+
+[variant]
+pads_in_shear = { sidebearer_shear_stiffness_n_per_m = 380e3 }
+
+[[group]]
+study = "ky"
+table = "ky"
+load = "tare"
+case = [{ variant = "pads_in_shear" }]
+"#;
+
+/// Catches a user's study file that runs another computation than the built-in study's
+/// same case (a named variant applied otherwise or not at all: the pads' shear stiffness
+/// in series lowers the critical speed of these short runs far below the baseline's,
+/// another reading or method), a study.json
+/// that forgets which file its cases came from, and a bad study file that is not an input
+/// error naming the file and the field.
+#[test]
+fn a_user_study_file_runs_as_the_built_in_case() {
+    let d = temp_dir("study-file");
+    let file = write(&d, "my_study.toml", USER_STUDY);
+    // short runs, a coarse bisection and a 3 mm hunting amplitude: about 3 s per case
+    let search = [
+        "--duration",
+        "2",
+        "--range",
+        "5",
+        "100",
+        "--start",
+        "20",
+        "20",
+        "--resolution",
+        "5",
+        "--hunting-amplitude",
+        "3",
+        "--method",
+        "transient",
+        "--load",
+        "tare",
+        "--json",
+    ];
+    let run = |extra: &[&str]| -> serde_json::Value {
+        let o = raildyn()
+            .arg("stability")
+            .args(extra)
+            .args(search)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let mine = run(&["--study-file", &file]);
+    let built_in = run(&["--study", "ky"]);
+    let ours = &mine["cases"][0];
+    let theirs = &built_in["cases"][1];
+    assert_eq!(ours["case"]["variant"], theirs["case"]["variant"]);
+    assert_eq!(ours["case"]["reading"], theirs["case"]["reading"]);
+    assert!(!ours["runs"].as_array().unwrap().is_empty(), "{ours}");
+    assert_eq!(ours["runs"], theirs["runs"]);
+    assert_eq!(ours["critical_speed_m_s"], theirs["critical_speed_m_s"]);
+    // and the variant is applied: the pads in shear are not the baseline's search
+    assert!(ours["critical_speed_m_s"].is_number(), "{ours}");
+    assert_ne!(
+        ours["critical_speed_m_s"],
+        built_in["cases"][0]["critical_speed_m_s"]
+    );
+    assert_eq!(mine["settings"]["study_file"], file.as_str());
+    assert!(built_in["settings"].get("study_file").is_none());
+    // a variant the file does not define: exit 2, the file and the field named
+    let bad = write(
+        &d,
+        "bad.toml",
+        &USER_STUDY.replace("variant = \"pads_in_shear\"", "variant = \"pads\""),
+    );
+    let o = raildyn()
+        .args(["stability", "--study-file", &bad])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("bad.toml")
+            && e.contains("group[0].case[0].variant")
+            && e.contains("pads_in_shear"),
+        "{e}"
+    );
+}

@@ -10,6 +10,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::curving::{curving_run, CurvingResult};
+use crate::analysis::LoadCase;
 use crate::scenario::Scenario;
 
 /// A contact level of the study.
@@ -45,8 +46,8 @@ impl Level {
 /// One curving run of the tables.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Run {
-    /// "tare" or "laden".
-    pub load: &'static str,
+    /// Load case.
+    pub load: LoadCase,
     /// Curve radius [m].
     pub radius_m: f64,
     /// Contact level.
@@ -61,14 +62,14 @@ pub fn runs() -> Vec<Run> {
         level,
     };
     vec![
-        r("tare", 200.0, Level::I),
-        r("tare", 100.0, Level::I),
-        r("tare", 60.0, Level::I),
-        r("laden", 60.0, Level::I),
-        r("tare", 200.0, Level::III),
-        r("laden", 200.0, Level::III),
-        r("laden", 400.0, Level::III),
-        r("laden", 1000.0, Level::III),
+        r(LoadCase::Tare, 200.0, Level::I),
+        r(LoadCase::Tare, 100.0, Level::I),
+        r(LoadCase::Tare, 60.0, Level::I),
+        r(LoadCase::Laden, 60.0, Level::I),
+        r(LoadCase::Tare, 200.0, Level::III),
+        r(LoadCase::Laden, 200.0, Level::III),
+        r(LoadCase::Laden, 400.0, Level::III),
+        r(LoadCase::Laden, 1000.0, Level::III),
     ]
 }
 
@@ -109,7 +110,7 @@ pub fn run_all(
     runs()
         .into_par_iter()
         .map(|run| {
-            let res = base(run.load).and_then(|b| {
+            let res = base(run.load.name()).and_then(|b| {
                 let name = format!("curve_r{:.0}", run.radius_m);
                 let track =
                     crate::track::geometry_file::embedded(&name).map_err(|e| e.to_string())?;
@@ -121,12 +122,7 @@ pub fn run_all(
         .collect()
 }
 
-fn find<'a>(
-    out: &'a [Outcome],
-    load: &str,
-    radius: f64,
-    level: Level,
-) -> Option<&'a CurvingResult> {
+fn find(out: &[Outcome], load: LoadCase, radius: f64, level: Level) -> Option<&CurvingResult> {
     out.iter()
         .find(|(r, _)| r.load == load && r.radius_m == radius && r.level == level)
         .and_then(|(_, res)| res.as_ref().ok())
@@ -148,10 +144,10 @@ pub fn tables(out: &[Outcome]) -> Vec<Row> {
     };
     // Table 4.8: maximum Y/Q, Level I
     for (load, radius, seed) in [
-        ("tare", 200.0, 0.15),
-        ("tare", 100.0, 0.20),
-        ("tare", 60.0, 0.43),
-        ("laden", 60.0, 0.13),
+        (LoadCase::Tare, 200.0, 0.15),
+        (LoadCase::Tare, 100.0, 0.20),
+        (LoadCase::Tare, 60.0, 0.43),
+        (LoadCase::Laden, 60.0, 0.13),
     ] {
         rows.push(Row {
             table: "4.8",
@@ -168,8 +164,8 @@ pub fn tables(out: &[Outcome]) -> Vec<Row> {
         (0.15, 0.36, -0.26, 0.10),
         (0.08, 0.05, 0.02, 0.07),
     ];
-    let l1 = find(out, "tare", 200.0, Level::I);
-    let l3 = find(out, "tare", 200.0, Level::III);
+    let l1 = find(out, LoadCase::Tare, 200.0, Level::I);
+    let l3 = find(out, LoadCase::Tare, 200.0, Level::III);
     for (k, (s1, sl, sr, ss)) in seed49.iter().enumerate() {
         let i = k + 1;
         let wheel = |c: &CurvingResult, j: u32| {
@@ -211,10 +207,18 @@ pub fn tables(out: &[Outcome]) -> Vec<Row> {
     }
     // Tables 4.10 and 4.11: wheelset 1, Level III
     let t410 = [
-        ("laden", 200.0, 4.1, 4.1, 43_800.0, 29_500.0, 14_300.0),
-        ("laden", 400.0, 0.9, 1.4, 10_300.0, 350.0, 9_950.0),
-        ("laden", 1000.0, 0.3, 0.7, 7_900.0, 3_100.0, 4_800.0),
-        ("tare", 200.0, 4.9, 4.9, 11_500.0, 6_900.0, 4_600.0),
+        (
+            LoadCase::Laden,
+            200.0,
+            4.1,
+            4.1,
+            43_800.0,
+            29_500.0,
+            14_300.0,
+        ),
+        (LoadCase::Laden, 400.0, 0.9, 1.4, 10_300.0, 350.0, 9_950.0),
+        (LoadCase::Laden, 1000.0, 0.3, 0.7, 7_900.0, 3_100.0, 4_800.0),
+        (LoadCase::Tare, 200.0, 4.9, 4.9, 11_500.0, 6_900.0, 4_600.0),
     ];
     for (load, radius, psi, peak, yl, yr, ysum) in t410 {
         let c = find(out, load, radius, Level::III);
@@ -261,7 +265,11 @@ pub fn tables(out: &[Outcome]) -> Vec<Row> {
                 unit: "N",
             });
         }
-        let seed_limit = if load == "laden" { 65_150.0 } else { 19_750.0 };
+        let seed_limit = if load == LoadCase::Laden {
+            65_150.0
+        } else {
+            19_750.0
+        };
         rows.push(Row {
             table: "4.11",
             label: format!("{l}, Prud'homme limit"),

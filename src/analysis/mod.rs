@@ -6,6 +6,7 @@ pub mod curving_study;
 pub mod eigen;
 pub mod frame_sweep;
 pub mod frame_torsion;
+pub mod load_case;
 pub mod post;
 pub mod programme;
 pub mod running;
@@ -17,3 +18,5 @@ pub mod study_file;
 pub mod sweep;
 pub mod track_statics;
 pub mod twist_derailment;
+
+pub use load_case::LoadCase;

@@ -9,6 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use super::eigen::{linear_critical_speed, FrictionTreatment};
 use super::stability::{scenario_critical_speed, DecayMeasure, SearchSettings, SpeedSearch};
+use crate::analysis::LoadCase;
+use crate::error::Error;
 use crate::scenario::Scenario;
 
 /// Which part of the study to run (also the values of `raildyn stability --study`).
@@ -120,12 +122,12 @@ pub enum Reading {
 
 impl Reading {
     /// The key of a load case's scenario on this reading ("tare", "tare_eq15", …).
-    pub fn key(self, load: &str) -> &'static str {
+    pub fn key(self, load: LoadCase) -> &'static str {
         match (self, load) {
-            (Reading::Default, "tare") => "tare",
-            (Reading::Default, _) => "laden",
-            (Reading::Eq15, "tare") => "tare_eq15",
-            (Reading::Eq15, _) => "laden_eq15",
+            (Reading::Default, LoadCase::Tare) => "tare",
+            (Reading::Default, LoadCase::Laden) => "laden",
+            (Reading::Eq15, LoadCase::Tare) => "tare_eq15",
+            (Reading::Eq15, LoadCase::Laden) => "laden_eq15",
         }
     }
 }
@@ -138,8 +140,8 @@ pub struct Case {
     pub index: usize,
     /// Table (or figure) name: "4.3", …, "fig4.3", "lenoir", "ky", "ramp".
     pub table: String,
-    /// Load case: "tare" or "laden".
-    pub load: String,
+    /// Load case.
+    pub load: LoadCase,
     /// What the case changes.
     pub variant: Variant,
     /// Method.
@@ -155,173 +157,21 @@ pub struct Case {
 impl Case {
     /// The key of the case's base scenario (its load on its reading).
     pub fn scenario_key(&self) -> &'static str {
-        self.reading.key(&self.load)
+        self.reading.key(self.load)
     }
 }
 
-/// Seed Tables 4.3 (laden) and 4.4 (tare): critical speed [m/s] for χ = 3.5e6 and 7.5e5
-/// against μ = 0.4, 0.3, 0.1, 0.05, 0; the Linear column (laden 23.55, tare 25). The
-/// printed header repeats 0.4; the six columns are μ = 0.4, 0.3, 0.1, 0.05, 0, Linear.
-const FRICTION_MU: [f64; 5] = [0.4, 0.3, 0.1, 0.05, 0.0];
-const SEED_43: [[f64; 5]; 2] = [
-    [61.0, 54.0, 30.0, 26.0, 22.5],
-    [53.0, 44.0, 29.0, 25.0, 22.5],
-];
-const SEED_44: [[f64; 5]; 2] = [
-    [65.0, 59.0, 37.0, 32.0, 24.0],
-    [58.0, 49.0, 35.0, 31.0, 24.0],
-];
-const CHI: [f64; 2] = [3.5e6, 7.5e5];
-
-/// The cases of a study for the given loads ("tare", "laden").
-pub fn cases(study: Study, loads: &[&str]) -> Vec<Case> {
-    let mut out = Vec::new();
-    let want = |s: Study| study == Study::All || study == s;
-    // the seed's tables on the reading that reproduces its baselines (eq. 15), the default
-    // model's baselines in a table of their own
-    let case = |table: &str, load: &str, variant, method, seed| Case {
-        index: 0,
-        table: table.to_string(),
-        load: load.to_string(),
-        variant,
-        method,
-        seed_m_s: seed,
-        reading: Reading::Eq15,
-    };
-    for &load in loads {
-        let laden = load == "laden";
-        if want(Study::Model) {
-            let (seed, linear) = if laden {
-                (SEED_43[0][0], 23.55)
-            } else {
-                (SEED_44[0][0], 25.0)
-            };
-            for (method, seed) in [
-                (Method::Transient, seed),
-                (Method::EigenRemoved, linear),
-                (Method::EigenViscous, linear),
-            ] {
-                out.push(Case {
-                    reading: Reading::Default,
-                    ..case("model", load, Variant::default(), method, Some(seed))
-                });
-            }
-        }
-        if want(Study::Friction) {
-            let (table, seed, linear) = if laden {
-                ("4.3", SEED_43, 23.55)
-            } else {
-                ("4.4", SEED_44, 25.0)
-            };
-            for (c, chi) in CHI.iter().enumerate() {
-                for (k, mu) in FRICTION_MU.iter().enumerate() {
-                    let v = Variant {
-                        sidebearer_mu: Some(*mu),
-                        sidebearer_chi: Some(*chi),
-                        ..Variant::default()
-                    };
-                    out.push(case(table, load, v, Method::Transient, Some(seed[c][k])));
-                }
-            }
-            for m in [Method::EigenRemoved, Method::EigenViscous] {
-                out.push(case(table, load, Variant::default(), m, Some(linear)));
-            }
-        }
-        if want(Study::Conicity) && laden {
-            for (lambda, seed) in [(0.05, 69.0), (0.2, 61.0), (0.35, 57.0)] {
-                let v = Variant {
-                    conicity: Some(lambda),
-                    ..Variant::default()
-                };
-                out.push(case("4.5", load, v, Method::Transient, Some(seed)));
-            }
-        }
-        if want(Study::Failure) {
-            let seeds = if laden {
-                [47.0, 49.0, 61.0]
-            } else {
-                [53.0, 57.0, 65.0]
-            };
-            for (mu, seized, seed) in [
-                (Some(0.01), None, seeds[0]),
-                (Some(0.7), None, seeds[1]),
-                (None, Some(SIDEBEARER_KY), seeds[1]),
-                (None, None, seeds[2]),
-            ] {
-                let v = Variant {
-                    failed_sidebearer_mu: mu,
-                    seized_sidebearer_stiffness: seized,
-                    ..Variant::default()
-                };
-                out.push(case("4.6", load, v, Method::Transient, Some(seed)));
-            }
-        }
-        if want(Study::Anc) {
-            let seeds = if laden { [29.0, 61.0] } else { [40.0, 65.0] };
-            for (a, seed) in [(1.0, seeds[0]), (0.0, seeds[1])] {
-                let v = Variant {
-                    lateral_acceleration: Some(a),
-                    ..Variant::default()
-                };
-                out.push(case("4.7", load, v, Method::Transient, Some(seed)));
-            }
-        }
-        if want(Study::Impulse) {
-            for peak_kn in [5.0, 10.0, 25.0, 50.0, 75.0, 100.0, 150.0] {
-                let v = Variant {
-                    impulse_peak: Some(peak_kn * 1e3),
-                    ..Variant::default()
-                };
-                out.push(case("fig4.3", load, v, Method::Transient, None));
-            }
-        }
-        if want(Study::Ramp) {
-            // the ramp-down estimate of the baseline (μ = 0.4, χ = 3.5e6)
-            let seed = if laden { SEED_43[0][0] } else { SEED_44[0][0] };
-            out.push(case(
-                "ramp",
-                load,
-                Variant::default(),
-                Method::RampDown,
-                Some(seed),
-            ));
-        }
-        if want(Study::Ky) {
-            for k in [None, Some(SIDEBEARER_KY)] {
-                let v = Variant {
-                    sidebearer_shear_stiffness: k,
-                    ..Variant::default()
-                };
-                out.push(case("ky", load, v, Method::Transient, None));
-            }
-        }
-        if want(Study::Lenoir) {
-            for mu in [0.0, 0.15, 0.3, 0.45] {
-                let v = Variant {
-                    lenoir_mu: Some(mu),
-                    ..Variant::default()
-                };
-                out.push(case("lenoir", load, v, Method::Transient, None));
-            }
-            // no friction anywhere: the transient counterpart of the Linear column's
-            // "friction removed" (the same model, run nonlinearly)
-            let v = Variant {
-                sidebearer_mu: Some(0.0),
-                lenoir_mu: Some(0.0),
-                ..Variant::default()
-            };
-            out.push(case("lenoir", load, v, Method::Transient, None));
-        }
-    }
-    for (k, c) in out.iter_mut().enumerate() {
-        c.index = k;
-    }
-    out
+/// The cases of a study for the given loads: the built-in study file's
+/// (`sweeps/stability_study.toml`, [`crate::analysis::sweep::study`]), the loads in the
+/// order given, each load's cases in the file's order.
+pub fn cases(study: Study, loads: &[LoadCase]) -> Result<Vec<Case>, Error> {
+    Ok(crate::analysis::sweep::study::embedded()?.select(study, loads))
 }
 
 /// The scenario of a case: `base` with the variant applied. Fails when the variant names
 /// something the vehicle does not have (no sidebearer or Lenoir friction elements).
-pub fn apply(base: &Scenario, v: &Variant) -> Result<Scenario, String> {
+pub fn apply(base: &Scenario, v: &Variant) -> Result<Scenario, Error> {
+    let fail = |reason: String| Error::analysis("study variant", reason);
     use crate::elements::spec::roles;
     let mut s = base.clone();
     // the run re-assembles the vehicle from its model data: edit the entries (their own
@@ -332,10 +182,10 @@ pub fn apply(base: &Scenario, v: &Variant) -> Result<Scenario, String> {
             .into_iter()
             .partition(|e| roles::is(&e.role, roles::SIDEBEARER));
         if pads.is_empty() {
-            return Err(format!(
+            return Err(fail(format!(
                 "vehicle {} has no friction_surface with role = \"sidebearer\" to give a shear stiffness",
                 s.vehicle.source
-            ));
+            )));
         }
         spec.friction_surface = rest;
         for e in pads {
@@ -374,10 +224,10 @@ pub fn apply(base: &Scenario, v: &Variant) -> Result<Scenario, String> {
             .min_by(|a, b| a.1.name.cmp(&b.1.name))
             .map(|(n, _)| n);
         let Some(n) = first else {
-            return Err(format!(
+            return Err(fail(format!(
                 "vehicle {} has no friction_surface with role = \"sidebearer\" to seize",
                 s.vehicle.source
-            ));
+            )));
         };
         let pad = spec.friction_surface.remove(n);
         spec.bushing.push(crate::elements::BushingSpec {
@@ -412,11 +262,11 @@ pub fn apply(base: &Scenario, v: &Variant) -> Result<Scenario, String> {
     let wants_sidebearer =
         v.sidebearer_mu.is_some() || v.sidebearer_chi.is_some() || v.failed_sidebearer_mu.is_some();
     if wants_sidebearer && sidebearers.is_empty() {
-        return Err(format!(
+        return Err(fail(format!(
             "vehicle {} has no sidebearer friction element (a friction_surface or \
              friction_spring with role = \"sidebearer\")",
             s.vehicle.source
-        ));
+        )));
     }
     for (n, (_, mu, chi)) in sidebearers.into_iter().enumerate() {
         if let Some(m) = v.sidebearer_mu {
@@ -433,25 +283,24 @@ pub fn apply(base: &Scenario, v: &Variant) -> Result<Scenario, String> {
     }
     if let Some(m) = v.lenoir_mu {
         if spec.axlebox_lenoir.is_empty() {
-            return Err(format!(
+            return Err(fail(format!(
                 "vehicle {} has no Lenoir axle box",
                 s.vehicle.source
-            ));
+            )));
         }
         for e in spec.axlebox_lenoir.iter_mut() {
             e.mu = Some(m);
         }
     }
     // keep the assembled system in step with the edited data
-    s.vehicle.system = crate::model::validate::assemble(&s.vehicle.spec, &s.vehicle.source)
-        .map_err(|e| e.to_string())?;
+    s.vehicle.system = crate::model::validate::assemble(&s.vehicle.spec, &s.vehicle.source)?;
     if let Some(c) = v.conicity {
         if s.contact.level.as_deref() == Some("profile") {
-            return Err(format!(
+            return Err(fail(format!(
                 "equivalent conicity λ = {c} is a parameter of the linear and conicity levels; \
                  on the profile level the wheel and rail profiles set it (Table 4.5 needs other \
                  profiles there)"
-            ));
+            )));
         }
         s.contact.conicity = Some(c);
     }
@@ -461,7 +310,7 @@ pub fn apply(base: &Scenario, v: &Variant) -> Result<Scenario, String> {
     if let Some(p) = v.impulse_peak {
         match &mut s.impulse {
             Some(i) => i.peak = p,
-            None => return Err("the scenario has no impulse to scale".into()),
+            None => return Err(fail("the scenario has no impulse to scale".into())),
         }
     }
     Ok(s)
@@ -584,7 +433,7 @@ pub fn provisional_note(found: &SpeedSearch, hunting: Option<f64>) -> Option<Str
 pub fn run_case(base: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
     match apply(base, &case.variant) {
         Ok(s) => run_applied(&s, case, st),
-        Err(e) => from_search(case.clone(), Err(e)),
+        Err(e) => from_search(case.clone(), Err(e.to_string())),
     }
 }
 
@@ -738,13 +587,13 @@ fn cost_rank(c: &Case) -> u8 {
 /// start last and leave one core idle at the end); the results are in case order.
 pub fn run_cases(
     cases: &[Case],
-    base: &(dyn Fn(&str) -> Result<Scenario, String> + Sync),
+    base: &(dyn Fn(&str) -> Result<Scenario, Error> + Sync),
     st: &StudySettings,
     done: &(dyn Fn(&CaseResult) + Sync),
 ) -> Vec<CaseResult> {
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::sync::Mutex;
-    let scenarios: Vec<Result<Scenario, String>> = cases
+    let scenarios: Vec<Result<Scenario, Error>> = cases
         .iter()
         .map(|c| base(c.scenario_key()).and_then(|s| apply(&s, &c.variant)))
         .collect();
@@ -774,7 +623,7 @@ pub fn run_cases(
                     let clock = std::time::Instant::now();
                     let mut r = match &scenarios[k] {
                         Ok(s) => run_applied(s, c, st),
-                        Err(e) => from_search(c.clone(), Err(e.clone())),
+                        Err(e) => from_search(c.clone(), Err(e.to_string())),
                     };
                     r.wall_s = clock.elapsed().as_secs_f64();
                     done(&r);
@@ -859,7 +708,7 @@ pub struct Table {
     /// "4.3", …
     pub name: String,
     /// Load case.
-    pub load: String,
+    pub load: LoadCase,
     /// Rows in case order.
     pub rows: Vec<Row>,
 }
@@ -930,7 +779,7 @@ pub fn tables(results: &[CaseResult]) -> Vec<Table> {
             Some(t) => t.rows.push(row),
             None => out.push(Table {
                 name: r.case.table.clone(),
-                load: r.case.load.clone(),
+                load: r.case.load,
                 rows: vec![row],
             }),
         }
@@ -942,7 +791,7 @@ pub fn tables(results: &[CaseResult]) -> Vec<Table> {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ImpulseRow {
     /// Load case.
-    pub load: String,
+    pub load: LoadCase,
     /// Impulse peak [N].
     pub impulse_n: f64,
     /// Critical speed [m/s].
@@ -956,7 +805,7 @@ pub fn impulse_rows(results: &[CaseResult]) -> Vec<ImpulseRow> {
         .iter()
         .filter(|r| r.case.table == "fig4.3")
         .map(|r| ImpulseRow {
-            load: r.case.load.clone(),
+            load: r.case.load,
             impulse_n: r.case.variant.impulse_peak.unwrap_or(f64::NAN),
             critical_speed_m_s: r.critical_speed_m_s,
         })
@@ -988,7 +837,7 @@ pub fn eigen_summary(results: &[CaseResult]) -> std::collections::BTreeMap<Strin
         .filter(|r| r.case.variant == Variant::default() && r.case.method.is_eigen())
     {
         let key = match r.case.reading {
-            Reading::Eq15 => r.case.load.clone(),
+            Reading::Eq15 => r.case.load.to_string(),
             Reading::Default => format!("{} (default model)", r.case.load),
         };
         let e: &mut EigenSummary = out.entry(key).or_default();
@@ -1010,9 +859,9 @@ pub fn eigen_summary(results: &[CaseResult]) -> std::collections::BTreeMap<Strin
 /// Every case as Markdown tables, one per table and load, ours beside the seed's.
 pub fn markdown(results: &[CaseResult]) -> String {
     let mut s = String::new();
-    let mut groups: Vec<(&str, &str)> = Vec::new();
+    let mut groups: Vec<(&str, LoadCase)> = Vec::new();
     for r in results {
-        let g = (r.case.table.as_str(), r.case.load.as_str());
+        let g = (r.case.table.as_str(), r.case.load);
         if !groups.contains(&g) {
             groups.push(g);
         }
@@ -1060,20 +909,217 @@ mod tests {
     use super::*;
     use crate::elements::Element;
 
+    // Seed Tables 4.3 (laden) and 4.4 (tare): critical speed [m/s] for χ = 3.5e6 and 7.5e5
+    // against μ = 0.4, 0.3, 0.1, 0.05, 0; the Linear column (laden 23.55, tare 25). The
+    // printed header repeats 0.4; the six columns are μ = 0.4, 0.3, 0.1, 0.05, 0, Linear.
+    const FRICTION_MU: [f64; 5] = [0.4, 0.3, 0.1, 0.05, 0.0];
+    const SEED_43: [[f64; 5]; 2] = [
+        [61.0, 54.0, 30.0, 26.0, 22.5],
+        [53.0, 44.0, 29.0, 25.0, 22.5],
+    ];
+    const SEED_44: [[f64; 5]; 2] = [
+        [65.0, 59.0, 37.0, 32.0, 24.0],
+        [58.0, 49.0, 35.0, 31.0, 24.0],
+    ];
+    const CHI: [f64; 2] = [3.5e6, 7.5e5];
+
+    /// The study's case list as it was written in code before it became the built-in study
+    /// file: the reference the file must reproduce.
+    fn reference_cases(study: Study, loads: &[LoadCase]) -> Vec<Case> {
+        let mut out = Vec::new();
+        let want = |s: Study| study == Study::All || study == s;
+        // the seed's tables on the reading that reproduces its baselines (eq. 15), the default
+        // model's baselines in a table of their own
+        let case = |table: &str, load: LoadCase, variant, method, seed| Case {
+            index: 0,
+            table: table.to_string(),
+            load,
+            variant,
+            method,
+            seed_m_s: seed,
+            reading: Reading::Eq15,
+        };
+        for &load in loads {
+            let laden = load == LoadCase::Laden;
+            if want(Study::Model) {
+                let (seed, linear) = if laden {
+                    (SEED_43[0][0], 23.55)
+                } else {
+                    (SEED_44[0][0], 25.0)
+                };
+                for (method, seed) in [
+                    (Method::Transient, seed),
+                    (Method::EigenRemoved, linear),
+                    (Method::EigenViscous, linear),
+                ] {
+                    out.push(Case {
+                        reading: Reading::Default,
+                        ..case("model", load, Variant::default(), method, Some(seed))
+                    });
+                }
+            }
+            if want(Study::Friction) {
+                let (table, seed, linear) = if laden {
+                    ("4.3", SEED_43, 23.55)
+                } else {
+                    ("4.4", SEED_44, 25.0)
+                };
+                for (c, chi) in CHI.iter().enumerate() {
+                    for (k, mu) in FRICTION_MU.iter().enumerate() {
+                        let v = Variant {
+                            sidebearer_mu: Some(*mu),
+                            sidebearer_chi: Some(*chi),
+                            ..Variant::default()
+                        };
+                        out.push(case(table, load, v, Method::Transient, Some(seed[c][k])));
+                    }
+                }
+                for m in [Method::EigenRemoved, Method::EigenViscous] {
+                    out.push(case(table, load, Variant::default(), m, Some(linear)));
+                }
+            }
+            if want(Study::Conicity) && laden {
+                for (lambda, seed) in [(0.05, 69.0), (0.2, 61.0), (0.35, 57.0)] {
+                    let v = Variant {
+                        conicity: Some(lambda),
+                        ..Variant::default()
+                    };
+                    out.push(case("4.5", load, v, Method::Transient, Some(seed)));
+                }
+            }
+            if want(Study::Failure) {
+                let seeds = if laden {
+                    [47.0, 49.0, 61.0]
+                } else {
+                    [53.0, 57.0, 65.0]
+                };
+                for (mu, seized, seed) in [
+                    (Some(0.01), None, seeds[0]),
+                    (Some(0.7), None, seeds[1]),
+                    (None, Some(SIDEBEARER_KY), seeds[1]),
+                    (None, None, seeds[2]),
+                ] {
+                    let v = Variant {
+                        failed_sidebearer_mu: mu,
+                        seized_sidebearer_stiffness: seized,
+                        ..Variant::default()
+                    };
+                    out.push(case("4.6", load, v, Method::Transient, Some(seed)));
+                }
+            }
+            if want(Study::Anc) {
+                let seeds = if laden { [29.0, 61.0] } else { [40.0, 65.0] };
+                for (a, seed) in [(1.0, seeds[0]), (0.0, seeds[1])] {
+                    let v = Variant {
+                        lateral_acceleration: Some(a),
+                        ..Variant::default()
+                    };
+                    out.push(case("4.7", load, v, Method::Transient, Some(seed)));
+                }
+            }
+            if want(Study::Impulse) {
+                for peak_kn in [5.0, 10.0, 25.0, 50.0, 75.0, 100.0, 150.0] {
+                    let v = Variant {
+                        impulse_peak: Some(peak_kn * 1e3),
+                        ..Variant::default()
+                    };
+                    out.push(case("fig4.3", load, v, Method::Transient, None));
+                }
+            }
+            if want(Study::Ramp) {
+                // the ramp-down estimate of the baseline (μ = 0.4, χ = 3.5e6)
+                let seed = if laden { SEED_43[0][0] } else { SEED_44[0][0] };
+                out.push(case(
+                    "ramp",
+                    load,
+                    Variant::default(),
+                    Method::RampDown,
+                    Some(seed),
+                ));
+            }
+            if want(Study::Ky) {
+                for k in [None, Some(SIDEBEARER_KY)] {
+                    let v = Variant {
+                        sidebearer_shear_stiffness: k,
+                        ..Variant::default()
+                    };
+                    out.push(case("ky", load, v, Method::Transient, None));
+                }
+            }
+            if want(Study::Lenoir) {
+                for mu in [0.0, 0.15, 0.3, 0.45] {
+                    let v = Variant {
+                        lenoir_mu: Some(mu),
+                        ..Variant::default()
+                    };
+                    out.push(case("lenoir", load, v, Method::Transient, None));
+                }
+                // no friction anywhere: the transient counterpart of the Linear column's
+                // "friction removed" (the same model, run nonlinearly)
+                let v = Variant {
+                    sidebearer_mu: Some(0.0),
+                    lenoir_mu: Some(0.0),
+                    ..Variant::default()
+                };
+                out.push(case("lenoir", load, v, Method::Transient, None));
+            }
+        }
+        for (k, c) in out.iter_mut().enumerate() {
+            c.index = k;
+        }
+        out
+    }
+
+    /// Catches a built-in study file that drifts from the study's case list: for every
+    /// part of the study and every choice of loads, the cases read from
+    /// `sweeps/stability_study.toml` equal the reference list field by field (table, load,
+    /// variant, method, seed, reading, index), so `--study` runs the same computations
+    /// and compares them with the same seed values.
+    #[test]
+    fn study_file_reproduces_the_case_list() {
+        use LoadCase::{Laden, Tare};
+        let parts = [
+            Study::All,
+            Study::Friction,
+            Study::Conicity,
+            Study::Failure,
+            Study::Anc,
+            Study::Impulse,
+            Study::Lenoir,
+            Study::Ky,
+            Study::Ramp,
+            Study::Model,
+        ];
+        let mut total = 0;
+        for study in parts {
+            for loads in [&[Tare][..], &[Laden], &[Tare, Laden], &[Laden, Tare]] {
+                let want = reference_cases(study, loads);
+                let got = cases(study, loads).unwrap();
+                assert_eq!(got.len(), want.len(), "{study:?} {loads:?}");
+                for (g, w) in got.iter().zip(&want) {
+                    assert_eq!(g, w, "{study:?} {loads:?} case {}", w.index);
+                }
+                total += got.len();
+            }
+        }
+        assert!(total > 0);
+    }
+
     /// Catches a table losing or duplicating a column of the seed's.
     #[test]
     fn case_lists_match_the_seed_tables() {
-        let all = cases(Study::All, &["tare", "laden"]);
-        let n = |t: &str, l: &str| all.iter().filter(|c| c.table == t && c.load == l).count();
-        assert_eq!(n("4.3", "laden"), 12);
-        assert_eq!(n("4.4", "tare"), 12);
-        assert_eq!(n("ramp", "tare"), 1);
-        assert_eq!(n("ky", "laden"), 2);
-        assert_eq!(n("4.5", "laden"), 3);
-        assert_eq!(n("4.5", "tare"), 0);
-        assert_eq!(n("4.6", "tare"), 4);
-        assert_eq!(n("4.7", "laden"), 2);
-        assert_eq!(n("model", "tare"), 3);
+        use LoadCase::{Laden, Tare};
+        let all = cases(Study::All, &LoadCase::ALL).unwrap();
+        let n = |t: &str, l| all.iter().filter(|c| c.table == t && c.load == l).count();
+        assert_eq!(n("4.3", Laden), 12);
+        assert_eq!(n("4.4", Tare), 12);
+        assert_eq!(n("ramp", Tare), 1);
+        assert_eq!(n("ky", Laden), 2);
+        assert_eq!(n("4.5", Laden), 3);
+        assert_eq!(n("4.5", Tare), 0);
+        assert_eq!(n("4.6", Tare), 4);
+        assert_eq!(n("4.7", Laden), 2);
+        assert_eq!(n("model", Tare), 3);
         // the seed's tables on the eq. (15) reading, the model table on the default one
         assert!(all
             .iter()
@@ -1125,7 +1171,7 @@ mod tests {
         for e in &mut unmarked.vehicle.spec.friction_surface {
             e.role = None;
         }
-        let err = apply(&unmarked, &v).unwrap_err();
+        let err = apply(&unmarked, &v).unwrap_err().to_string();
         assert!(err.contains("role = \"sidebearer\""), "{err}");
     }
 
@@ -1162,7 +1208,7 @@ mod tests {
         // on the profile level λ is the profiles' and cannot be set
         let mut profile = base.clone();
         profile.contact.set_level("profile");
-        let e = apply(&profile, &v).unwrap_err();
+        let e = apply(&profile, &v).unwrap_err().to_string();
         assert!(e.contains("profile level"), "{e}");
         // K_y: the four sidebearer surfaces become friction springs with their μ, χ
         let k = apply(
@@ -1204,7 +1250,8 @@ mod tests {
     #[test]
     fn identical_cases_run_once() {
         let base = crate::scenario::embedded("y25_tare_eq15_straight").unwrap();
-        let all: Vec<Case> = cases(Study::All, &["tare"])
+        let all: Vec<Case> = cases(Study::All, &[LoadCase::Tare])
+            .unwrap()
             .into_iter()
             .filter(|c| c.reading == Reading::Eq15)
             .collect();

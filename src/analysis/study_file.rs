@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use super::stability::{DecayMeasure, MAX_ENSEMBLE, MAX_SCAN_SPEEDS};
 use super::stability_study::{self as study, CaseResult, Method, Study, StudySettings};
+use super::LoadCase;
 use crate::error::{fmt_num, InputError, InputErrors};
 
 /// Value of the `format` key.
@@ -40,17 +41,27 @@ pub struct FileSettings {
     /// Speed range of the linear critical speed [m/s].
     #[serde(rename = "eigen_range_m_s")]
     pub eigen_range: (f64, f64),
+    /// The study file the cases came from (`raildyn stability --study-file`; absent: the
+    /// built-in study, whose case list a reader checks every case against).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub study_file: Option<String>,
 }
 
 impl FileSettings {
-    /// The settings of a study run.
-    pub fn new(study: Study, loads: &[&str], settings: StudySettings) -> Self {
+    /// The settings of a run of the built-in study.
+    pub fn new(study: Study, loads: &[LoadCase], settings: StudySettings) -> Self {
         Self {
             study,
             loads: loads.iter().map(|l| l.to_string()).collect(),
             search: settings.search,
             eigen_range: settings.eigen_range,
+            study_file: None,
         }
+    }
+
+    /// The load cases (the names were checked when the file was read).
+    pub fn load_cases(&self) -> Vec<LoadCase> {
+        self.loads.iter().filter_map(|l| l.parse().ok()).collect()
     }
 
     /// The settings the cases were run with.
@@ -185,14 +196,15 @@ pub fn parse(text: &str, name: &str) -> Result<StudyResults, InputErrors> {
     if !errors.is_empty() {
         return Err(InputErrors(errors));
     }
-    let expected = study::cases(
-        settings.study,
-        &settings
-            .loads
-            .iter()
-            .map(String::as_str)
-            .collect::<Vec<_>>(),
-    );
+    // a study from a file of the user's is checked for consistency between its shards
+    // (merge), the built-in one against its case list
+    let expected = match &settings.study_file {
+        None => Some(
+            study::cases(settings.study, &settings.load_cases())
+                .map_err(|e| one("settings", format!("the built-in study: {e}")))?,
+        ),
+        Some(_) => None,
+    };
     let mut seen: std::collections::BTreeMap<usize, usize> = Default::default();
     for (k, c) in &cases {
         errors.extend(check_case(c, *k, &expected, &settings, name));
@@ -581,7 +593,7 @@ const MAX_NOTE_CHARS: usize = 4096;
 fn check_case(
     c: &CaseResult,
     k: usize,
-    expected: &[study::Case],
+    expected: &Option<Vec<study::Case>>,
     f: &FileSettings,
     name: &str,
 ) -> Vec<InputError> {
@@ -592,21 +604,22 @@ fn check_case(
     let study_name = clap::ValueEnum::to_possible_value(&f.study)
         .map(|v| v.get_name().to_string())
         .unwrap_or_default();
-    match expected.get(c.case.index) {
-        None => e(
+    match expected.as_ref().map(|x| (x.get(c.case.index), x.len())) {
+        None => {}
+        Some((None, n)) => e(
             "case.index",
             format!(
                 "{} is past the {} cases of the `{study_name}` study for {}",
                 c.case.index,
-                expected.len(),
+                n,
                 f.loads.join(", ")
             ),
         ),
-        Some(x) if x != &c.case => {
+        Some((Some(x), _)) if x != &c.case => {
             let what = if x.table != c.case.table {
                 format!("table `{}`, not `{}`", x.table, short(&c.case.table))
             } else if x.load != c.case.load {
-                format!("load `{}`, not `{}`", x.load, short(&c.case.load))
+                format!("load `{}`, not `{}`", x.load, c.case.load)
             } else if x.method != c.case.method {
                 format!("method {:?}, not {:?}", x.method, c.case.method).to_lowercase()
             } else if x.variant != c.case.variant {
@@ -622,7 +635,7 @@ fn check_case(
                 ),
             );
         }
-        Some(_) => {}
+        Some((Some(_), _)) => {}
     }
     let search = &f.search;
     let (lo, hi) = if c.case.method.is_eigen() {
@@ -767,6 +780,7 @@ mod tests {
         FileSettings {
             study: Study::Friction,
             loads: vec!["tare".into()],
+            study_file: None,
             search: SearchSettings {
                 wheelset: 1,
                 duration: 8.0,
@@ -785,7 +799,7 @@ mod tests {
     }
 
     fn result(index: usize, speed: f64) -> CaseResult {
-        let case = study::cases(Study::Friction, &["tare"])[index].clone();
+        let case = study::cases(Study::Friction, &[LoadCase::Tare]).unwrap()[index].clone();
         let deviation = case.seed_m_s.map(|s| (speed - s) / s);
         CaseResult {
             case,

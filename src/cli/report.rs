@@ -133,9 +133,10 @@ fn inputs() -> Vec<(&'static str, Vec<Artifact>)> {
 /// Run the whole stability study on the embedded scenarios, with a progress bar (a line
 /// per case when stderr is not a terminal).
 fn run_stability_study(prov: &Provenance) -> Result<(StudyResult, Artifact)> {
-    let cases = study::cases(study::Study::All, &["tare", "laden"]);
+    let cases = study::cases(study::Study::All, &crate::analysis::LoadCase::ALL)?;
     let base = |load: &str| {
-        crate::scenario::embedded(&format!("y25_{load}_straight")).map_err(|e| e.to_string())
+        crate::scenario::embedded(&format!("y25_{load}_straight"))
+            .map_err(|e| crate::Error::analysis("stability study", e))
     };
     let search = crate::report::running::search_settings();
     let settings = StudySettings {
@@ -156,7 +157,7 @@ fn run_stability_study(prov: &Provenance) -> Result<(StudyResult, Artifact)> {
     pb.finish();
     let file_settings = crate::analysis::study_file::FileSettings::new(
         study::Study::All,
-        &["tare", "laden"],
+        &crate::analysis::LoadCase::ALL,
         settings,
     );
     let mut json = crate::analysis::study_file::to_json(&file_settings, &results);
@@ -251,7 +252,7 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
         })?;
         ok &= r.completed();
         let cmp = SlantComparison {
-            load: load.name(),
+            load: load.case(),
             result: &r,
             seed: Some(load.seed()),
         };
@@ -383,22 +384,24 @@ mod tests {
     fn a_study_result_reads_back_with_its_runs_and_origin() {
         let dir = std::env::temp_dir().join(format!("raildyn-report-study-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let mut cases: Vec<study::CaseResult> = study::cases(study::Study::Anc, &["tare"])
-            .into_iter()
-            .map(|case| study::CaseResult {
-                deviation: case.seed_m_s.map(|s| (50.0 - s) / s),
-                case,
-                critical_speed_m_s: Some(50.0),
-                frequency_hz: None,
-                wavelength_m: None,
-                limit_cycle_amplitude_m: None,
-                en14363_stable_up_to_m_s: None,
-                en14363_unstable_from_m_s: None,
-                runs: Vec::new(),
-                note: String::new(),
-                wall_s: 0.0,
-            })
-            .collect();
+        let mut cases: Vec<study::CaseResult> =
+            study::cases(study::Study::Anc, &[crate::analysis::LoadCase::Tare])
+                .unwrap()
+                .into_iter()
+                .map(|case| study::CaseResult {
+                    deviation: case.seed_m_s.map(|s| (50.0 - s) / s),
+                    case,
+                    critical_speed_m_s: Some(50.0),
+                    frequency_hz: None,
+                    wavelength_m: None,
+                    limit_cycle_amplitude_m: None,
+                    en14363_stable_up_to_m_s: None,
+                    en14363_unstable_from_m_s: None,
+                    runs: Vec::new(),
+                    note: String::new(),
+                    wall_s: 0.0,
+                })
+                .collect();
         cases.truncate(1);
         let run = |speed: f64, amplitude: f64, stable: bool| {
             let m = crate::analysis::stability::DecayMeasure {
@@ -423,8 +426,11 @@ mod tests {
             search,
             eigen_range: search.range,
         };
-        let file =
-            crate::analysis::study_file::FileSettings::new(study::Study::Anc, &["tare"], settings);
+        let file = crate::analysis::study_file::FileSettings::new(
+            study::Study::Anc,
+            &[crate::analysis::LoadCase::Tare],
+            settings,
+        );
         let prov = Provenance::current();
         let mut json = crate::analysis::study_file::to_json(&file, &cases);
         json["provenance"] = serde_json::to_value(&prov).unwrap();

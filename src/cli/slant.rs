@@ -8,6 +8,7 @@ use anyhow::{Context, Result};
 use super::progress::Bars;
 use super::wagon::WagonArgs;
 use crate::analysis::slant::{run, SlantError, SlantResult, SlantSettings, RIG_SPEED_RANGE};
+use crate::analysis::sweep::run::SlantSide;
 use crate::error::InputError;
 use crate::model::Model;
 use crate::report::document::write_artifacts;
@@ -72,6 +73,11 @@ pub struct Args {
     /// (docs/wagon.md §8).
     #[arg(long = "frame-sweep", conflicts_with_all = ["frame", "frame_torsion", "model"])]
     pub frame_sweep: bool,
+    /// The reduced test: dynamic runs at the rig speed only (no Fig. 4.2 speeds), no
+    /// doubled reading, no EN 14363 twist, 6 quasi-static steps (a sweep's
+    /// `reduced = true`).
+    #[arg(long, conflicts_with = "frame_sweep")]
+    pub reduced: bool,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -145,24 +151,27 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
     if let Some(dir) = &args.out {
         super::output::check_out(dir, "--out")?;
     }
-    let settings = SlantSettings {
-        rig_speed: args.rig_speed,
-        lateral_acceleration: args.lateral_acceleration,
-        bogie_twist: args.bogie_twist,
+    // the settings a sweep's `kind = "slant"` point with the same values runs
+    let settings = crate::analysis::sweep::run::SlantAnalysis {
+        rig_speed_m_s: args.rig_speed,
+        lateral_acceleration_m_s2: args.lateral_acceleration,
+        bogie_twist_m: args.bogie_twist,
         bogie_raise_share: args.bogie_raise_share,
         side: match args.side {
-            SideArg::Right => Side::Right,
-            SideArg::Left => Side::Left,
+            SideArg::Right => SlantSide::Right,
+            SideArg::Left => SlantSide::Left,
         },
-        ..SlantSettings::default()
-    };
+        load: args.wagon.load.case(),
+        reduced: args.reduced,
+    }
+    .settings();
     if args.frame_sweep {
         return run_frame_sweep(&args, &settings);
     }
     let m = args.wagon.load_model()?;
     let r = run_study(&m, &settings)?;
     let cmp = SlantComparison {
-        load: args.wagon.load.name(),
+        load: args.wagon.load.case(),
         result: &r,
         // the seed's tables hold for the right side, 1 m/s² and the default twist only
         seed: if settings.side == Side::Right

@@ -14,6 +14,7 @@ use crate::analysis::stability::{
 };
 use crate::analysis::stability_study::{self as study, Study, StudySettings};
 use crate::analysis::study_file::{self, FileSettings};
+use crate::analysis::LoadCase;
 use crate::error::InputError;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -100,13 +101,20 @@ pub struct Args {
     /// Run the study's tables instead of one search (seed Tables 4.3–4.7, Fig. 4.3).
     #[arg(long, value_enum)]
     pub study: Option<Study>,
+    /// Run the cases of this study file instead of the built-in study's (the format of
+    /// `--print-study`; with `--study`, only that part of it).
+    #[arg(long, value_name = "FILE")]
+    pub study_file: Option<std::path::PathBuf>,
+    /// Print the built-in study file (its case list, to copy and edit for --study-file).
+    #[arg(long)]
+    pub print_study: bool,
     /// Run only every N-th case of the study, starting at the K-th (K/N, 1-based; with
-    /// --study).
-    #[arg(long, value_name = "K/N", requires = "study")]
+    /// --study or --study-file).
+    #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
     /// Write the study's results (study.json, tables.md, Fig. 4.3) into this directory
-    /// (with --study).
-    #[arg(long, value_name = "DIR", requires = "study")]
+    /// (with --study or --study-file).
+    #[arg(long, value_name = "DIR")]
     pub out: Option<std::path::PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
@@ -248,14 +256,24 @@ fn run_study(a: &Args, which: Study, search: SearchSettings) -> Result<ExitCode>
     }
     let loads = a.load.unwrap_or(LoadsArg::Both).loads();
     let method = a.method.unwrap_or(MethodArg::Both);
-    let names: Vec<&str> = loads.iter().map(|l| l.name()).collect();
-    let all = study::cases(which, &names);
+    let load_cases: Vec<LoadCase> = loads.iter().map(|l| l.case()).collect();
+    let names: Vec<&str> = load_cases.iter().map(|l| l.name()).collect();
+    let (all, from) = match &a.study_file {
+        Some(path) => (
+            crate::analysis::sweep::study::load(path)?.select(which, &load_cases),
+            path.display().to_string(),
+        ),
+        None => (
+            study::cases(which, &load_cases)?,
+            "the built-in study".to_string(),
+        ),
+    };
     if all.is_empty() {
         return Err(InputError::new(
             CLI,
             "--load",
             format!(
-                "the `{}` study has no {} cases",
+                "the `{}` part of {from} has no {} cases",
                 study_name(which),
                 names.join(" or ")
             ),
@@ -300,12 +318,13 @@ fn run_study(a: &Args, which: Study, search: SearchSettings) -> Result<ExitCode>
         bases.push((load.name(), scenario_for(&a.run_args(load))?));
         // the eq. (15) reading of the axle-box guidance, under the study's tables
         if a.model.is_none() {
-            let key = study::Reading::Eq15.key(load.name());
+            let key = study::Reading::Eq15.key(load.case());
             let name = format!("y25_{key}_straight");
             bases.push((key, super::run::scenario_named(&a.run_args(load), &name)?));
         }
     }
-    let base = super::scenario_lookup(&bases);
+    let lookup = super::scenario_lookup(&bases);
+    let base = |key: &str| lookup(key).map_err(|e| crate::Error::analysis("stability study", e));
     let settings = StudySettings {
         search,
         eigen_range: (search.range.0, search.range.1),
@@ -323,7 +342,8 @@ fn run_study(a: &Args, which: Study, search: SearchSettings) -> Result<ExitCode>
         ))
     });
     pb.finish();
-    let file = FileSettings::new(which, &names, settings);
+    let mut file = FileSettings::new(which, &load_cases, settings);
+    file.study_file = a.study_file.as_ref().map(|p| p.display().to_string());
     let shard = match &a.shard {
         Some(sh) => Some(parse_shard(sh)?),
         None => None,
@@ -338,7 +358,9 @@ pub const EXAMPLES: &str = "Examples:
   raildyn stability --load laden --range 40 80 --json
   raildyn stability --scan 5 --criterion decay       every stability window over 5–100 m/s
   raildyn stability --study all --out study/         the study's Tables 4.3–4.7, Fig. 4.3
-  raildyn stability --study all --shard 1/2 --out s1 one half of it (then `raildyn merge`)";
+  raildyn stability --study all --shard 1/2 --out s1 one half of it (then `raildyn merge`)
+  raildyn stability --print-study > my_study.toml    the study's case list, to edit
+  raildyn stability --study-file my_study.toml --out mine/";
 
 /// The default first speed and step of a search in [lo, hi] (40 and 10 m/s where they fit).
 fn default_start(lo: f64, hi: f64) -> (f64, f64) {
@@ -353,6 +375,20 @@ fn default_start(lo: f64, hi: f64) -> (f64, f64) {
 /// Run `raildyn stability`.
 pub fn run_cmd(a: Args) -> Result<ExitCode> {
     use super::fmt_num;
+    if a.print_study {
+        super::print_out(crate::analysis::sweep::study::EMBEDDED)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    for (given, flag) in [(a.shard.is_some(), "--shard"), (a.out.is_some(), "--out")] {
+        if given && a.study.is_none() && a.study_file.is_none() {
+            return Err(InputError::new(
+                CLI,
+                flag,
+                "belongs to a study: give --study or --study-file",
+            )
+            .into());
+        }
+    }
     let (lo, hi) = (a.range[0], a.range[1]);
     if !(lo.is_finite()
         && hi.is_finite()
@@ -466,7 +502,8 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
         ensemble: a.ensemble,
         tighten: a.tighten,
     };
-    if let Some(which) = a.study {
+    if a.study.is_some() || a.study_file.is_some() {
+        let which = a.study.unwrap_or(Study::All);
         let first = a.load.unwrap_or(LoadsArg::Both).loads()[0];
         let st = search_settings(&scenario_for(&a.run_args(first))?);
         return run_study(&a, which, st);
@@ -728,7 +765,7 @@ fn emit(
                 "impulse peak [kN]",
                 "critical speed [m/s]",
             );
-            for load in ["tare", "laden"] {
+            for load in LoadCase::ALL {
                 let pts: Vec<(f64, f64)> = rows
                     .iter()
                     .filter(|r| r.load == load)

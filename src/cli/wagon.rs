@@ -25,6 +25,14 @@ impl Load {
         }
     }
 
+    /// The load case.
+    pub fn case(self) -> crate::analysis::LoadCase {
+        match self {
+            Load::Tare => crate::analysis::LoadCase::Tare,
+            Load::Laden => crate::analysis::LoadCase::Laden,
+        }
+    }
+
     /// The seed's slant table for this load case.
     pub fn seed(self) -> &'static SlantTable {
         match self {

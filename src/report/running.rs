@@ -5,6 +5,7 @@
 //! curve radius. Every figure is computed here, or read from the given study result; none
 //! is typed in.
 
+use crate::analysis::LoadCase;
 use anyhow::{anyhow, Result};
 
 use super::document::{Artifact, Section, Table};
@@ -61,7 +62,7 @@ pub fn stability_section(study: Option<&super::stability::StudyResult>) -> Resul
     };
     sec.paragraph("Critical speed by transient runs on straight track after the lateral impulse on wheelset 1 (25 kN tare, 100 kN laden, 50 ms half-sine), the hunting criterion (a final amplitude of wheelset 1 of 4 mm or more, the flange cycle; the small friction cycles of the sidebearers count as stable), equivalent conicity 0.2 with Polach's creep, bisection to 0.25 m/s. Method and the discussion of every deviation: docs/stability.md.");
     let st = search_settings();
-    let loads = ["tare", "laden"];
+    let loads = LoadCase::ALL;
     let seeds = [65.0, 61.0];
     let found: Vec<(Scenario, Result<SpeedSearch, String>)> = {
         use rayon::prelude::*;
@@ -124,7 +125,7 @@ pub fn stability_section(study: Option<&super::stability::StudyResult>) -> Resul
     }
     sec.table(&t);
     for (base, load) in found.iter().map(|(b, _)| b).zip(loads) {
-        locus_figures(&mut sec, base, load)?;
+        locus_figures(&mut sec, base, load.name())?;
     }
     match study {
         Some(st) => {
@@ -135,8 +136,8 @@ pub fn stability_section(study: Option<&super::stability::StudyResult>) -> Resul
         None => {
             let n = crate::analysis::stability_study::cases(
                 crate::analysis::stability_study::Study::All,
-                &["tare", "laden"],
-            )
+                &LoadCase::ALL,
+            )?
             .len();
             sec.paragraph(&format!("The study's tables (Tables 4.3–4.7, Fig. 4.3 and the extensions: {n} cases, about 2 min on 2 cores) were skipped (`--quick`): run `raildyn report` without it, or include a result with `raildyn report --stability DIR`."))
         }
@@ -316,7 +317,7 @@ fn radius_figures(out: &[curving_study::Outcome]) -> Result<Vec<(Artifact, Strin
     let mut prudhomme = Vec::new();
     let mut k = 0;
     for level in [Level::I, Level::III] {
-        for load in ["tare", "laden"] {
+        for load in LoadCase::ALL {
             let mut a = Vec::new();
             let mut b = Vec::new();
             for (run, res) in out {
@@ -370,7 +371,7 @@ fn radius_figures(out: &[curving_study::Outcome]) -> Result<Vec<(Artifact, Strin
             .coloured_as(6),
         );
     }
-    for (j, load) in ["tare", "laden"].iter().enumerate() {
+    for (j, load) in LoadCase::ALL.iter().enumerate() {
         let mut pts: Vec<(f64, f64)> = prudhomme
             .iter()
             .filter(|p| p.1 == *load)

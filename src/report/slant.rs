@@ -8,13 +8,14 @@ use crate::csvfile::{self, Cell};
 use super::document::{pct, sig, Artifact, Section, Table};
 use super::plot::{Chart, Series};
 use crate::analysis::slant::{DynamicRun, SlantKind, SlantResult, WheelBreakdown};
+use crate::analysis::LoadCase;
 use crate::seed::{SlantTable, EN14363_LIMIT, ORE_B55_LIMIT, SLANT_WHEELS};
 
 /// One load case of the slant study beside its seed table.
 #[derive(Debug, Clone, Copy)]
 pub struct SlantComparison<'a> {
-    /// `tare` or `laden`.
-    pub load: &'a str,
+    /// Load case.
+    pub load: LoadCase,
     /// Our results.
     pub result: &'a SlantResult,
     /// The seed's table for this load case, when the wheel layout matches it.
@@ -58,7 +59,7 @@ impl SlantComparison<'_> {
 
     /// Number of the seed table of this load case.
     fn table_number(&self) -> &'static str {
-        if self.load == "laden" {
+        if self.load == LoadCase::Laden {
             "4.2"
         } else {
             "4.1"
@@ -921,7 +922,11 @@ impl SlantComparison<'_> {
             title: format!(
                 "Slant tests, {} (seed §4.1, Table {})",
                 self.load,
-                if self.load == "laden" { "4.2" } else { "4.1" }
+                if self.load == LoadCase::Laden {
+                    "4.2"
+                } else {
+                    "4.1"
+                }
             ),
             ..Default::default()
         };

@@ -5,6 +5,7 @@
 //! bifurcation diagram (the final amplitude of every run of the baseline searches against
 //! speed). Reads results only.
 
+use crate::analysis::LoadCase;
 use anyhow::Result;
 use serde_json::Value;
 
@@ -93,7 +94,7 @@ fn run_point(v: &Value) -> Option<RunPoint> {
 }
 
 /// Heading of a table group.
-fn group_title(table: &str, load: &str) -> String {
+fn group_title(table: &str, load: LoadCase) -> String {
     let what = match table {
         "4.3" | "4.4" => {
             format!("Table {table}: sidebearer friction μ and χ, and the Linear column")
@@ -115,10 +116,10 @@ fn opt(x: Option<f64>, scale: f64, prec: usize) -> String {
 }
 
 /// The groups (table, load) in study order.
-fn groups(cases: &[CaseResult]) -> Vec<(String, String)> {
-    let mut g: Vec<(String, String)> = Vec::new();
+fn groups(cases: &[CaseResult]) -> Vec<(String, LoadCase)> {
+    let mut g: Vec<(String, LoadCase)> = Vec::new();
     for r in cases {
-        let k = (r.case.table.clone(), r.case.load.clone());
+        let k = (r.case.table.clone(), r.case.load);
         if !g.contains(&k) {
             g.push(k);
         }
@@ -127,7 +128,7 @@ fn groups(cases: &[CaseResult]) -> Vec<(String, String)> {
 }
 
 /// One group's table and its notes (numbered in the table's last column).
-pub fn group_table(cases: &[CaseResult], table: &str, load: &str) -> (Table, Vec<String>) {
+pub fn group_table(cases: &[CaseResult], table: &str, load: LoadCase) -> (Table, Vec<String>) {
     let mut t = Table::new(&[
         "case",
         "critical speed [m/s]",
@@ -183,7 +184,7 @@ pub fn impulse_chart(rows: &[ImpulseRow], seed: &[(f64, f64)]) -> Option<Chart> 
         "impulse peak [kN]",
         "critical speed [m/s]",
     );
-    for load in ["tare", "laden"] {
+    for load in LoadCase::ALL {
         let pts: Vec<(f64, f64)> = rows
             .iter()
             .filter(|r| r.load == load)
@@ -211,7 +212,7 @@ fn friction_chart(cases: &[CaseResult]) -> Option<Chart> {
         "critical speed [m/s]",
     );
     let mut k = 0;
-    for (table, load) in [("4.3", "laden"), ("4.4", "tare")] {
+    for (table, load) in [("4.3", LoadCase::Laden), ("4.4", LoadCase::Tare)] {
         let mut chis: Vec<f64> = cases
             .iter()
             .filter(|r| r.case.table == table && r.case.method == Method::Transient)
@@ -262,7 +263,7 @@ fn conicity_chart(cases: &[CaseResult]) -> Option<Chart> {
         .iter()
         .filter_map(|r| Some((r.case.variant.conicity?, r.case.seed_m_s?)))
         .collect();
-    let load = rows.first().map_or("", |r| r.case.load.as_str());
+    let load = rows.first().map_or("", |r| r.case.load.name());
     Some(
         Chart::new(
             "Critical speed against equivalent conicity λ (Table 4.5)",
@@ -284,7 +285,10 @@ fn bifurcation_chart(study: &StudyResult) -> Option<Chart> {
         "final lateral amplitude of wheelset 1 [mm]",
     );
     let mut span = (f64::INFINITY, f64::NEG_INFINITY);
-    for (k, (table, load)) in [("4.4", "tare"), ("4.3", "laden")].iter().enumerate() {
+    for (k, (table, load)) in [("4.4", LoadCase::Tare), ("4.3", LoadCase::Laden)]
+        .iter()
+        .enumerate()
+    {
         let Some(i) = study
             .cases
             .iter()
@@ -333,8 +337,8 @@ pub fn add_study(
 ) -> Result<()> {
     let cases = &study.cases;
     for (table, load) in groups(cases) {
-        sec.heading(&group_title(&table, &load));
-        let (t, notes) = group_table(cases, &table, &load);
+        sec.heading(&group_title(&table, load));
+        let (t, notes) = group_table(cases, &table, load);
         sec.table(&t);
         sec.notes(notes);
     }
@@ -354,7 +358,7 @@ pub fn add_study(
         let f = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
         csv.row(vec![
             r.case.table.clone(),
-            r.case.load.clone(),
+            r.case.load.to_string(),
             describe(&r.case),
             format!("{:?}", r.case.method).to_lowercase(),
             f(r.critical_speed_m_s),
@@ -420,8 +424,9 @@ mod tests {
         assert_eq!(run_point(&serde_json::json!("x")), None);
         let cases = crate::analysis::stability_study::cases(
             crate::analysis::stability_study::Study::Failure,
-            &["tare"],
-        );
+            &[LoadCase::Tare],
+        )
+        .unwrap();
         let results: Vec<CaseResult> = cases
             .into_iter()
             .map(|case| CaseResult {
@@ -438,7 +443,7 @@ mod tests {
                 wall_s: 0.0,
             })
             .collect();
-        let (t, notes) = group_table(&results, "4.6", "tare");
+        let (t, notes) = group_table(&results, "4.6", LoadCase::Tare);
         assert_eq!(t.rows.len(), results.len());
         assert_eq!(notes.len(), results.len());
         assert!(t

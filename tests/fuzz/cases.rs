@@ -241,7 +241,7 @@ pub fn study_json() -> serde_json::Value {
     use raildyn::analysis::study_file::{to_json, FileSettings};
     let settings = FileSettings::new(
         Study::Friction,
-        &["tare"],
+        &[raildyn::analysis::LoadCase::Tare],
         StudySettings {
             search: SearchSettings {
                 wheelset: 1,
@@ -273,7 +273,8 @@ pub fn study_json() -> serde_json::Value {
         sum_y_rms_limit_n: 2.6e4,
         impulse_scale: 1.0,
     };
-    let results: Vec<CaseResult> = cases(Study::Friction, &["tare"])
+    let results: Vec<CaseResult> = cases(Study::Friction, &[raildyn::analysis::LoadCase::Tare])
+        .unwrap()
         .into_iter()
         .enumerate()
         .map(|(k, case)| {

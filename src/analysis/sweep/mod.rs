@@ -10,6 +10,7 @@
 pub mod hash;
 pub mod results;
 pub mod run;
+pub mod study;
 
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -591,6 +591,11 @@ pub fn headline(analysis: &serde_json::Value) -> (&'static str, &'static str, f6
     match analysis.get("kind").and_then(|k| k.as_str()) {
         Some("critical_speed") => ("critical_speed_m_s", "critical speed [m/s]", 1.0),
         Some("curving") => ("wheels.1.max_y_over_q", "first wheel max Y/Q [-]", 1.0),
+        Some("slant") => (
+            "dq_total_ratio.1",
+            "first wheel ΔQ/Q0 (twist and Q_anc) [-]",
+            1.0,
+        ),
         Some("eigen")
             if analysis
                 .get("critical_range_m_s")

@@ -19,6 +19,125 @@ pub enum Analysis {
     /// A curving run on the scenario's track (a curve) at the speed that gives `anc_m_s2`,
     /// from the start of the track to mid-curve (`raildyn curving`).
     Curving(CurvingAnalysis),
+    /// The rig's slant (twist) tests of the scenario's vehicle: static wheel loads Q0,
+    /// Q_anc, bogie twist and slant between the pivots, quasi-static and dynamic, ΔQ/Q0
+    /// per wheel (`raildyn slant --json`).
+    Slant(SlantAnalysis),
+}
+
+/// Slanted side of a slant analysis.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SlantSide {
+    /// Right side (wheels i1), as the seed.
+    #[default]
+    Right,
+    /// Left side (wheels i2).
+    Left,
+}
+
+/// `kind = "slant"`: the settings of `raildyn slant`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SlantAnalysis {
+    /// Actuator speed of the dynamic runs [m/s].
+    #[serde(default = "default_rig_speed")]
+    pub rig_speed_m_s: f64,
+    /// Bogie twist Dz+ between the first and second wheel of the slanted side [m].
+    #[serde(default = "default_bogie_twist")]
+    pub bogie_twist_m: f64,
+    /// Share of the bogie twist taken by raising the first wheel [-].
+    #[serde(default = "default_raise_share")]
+    pub bogie_raise_share: f64,
+    /// Steady lateral acceleration of the Q_anc case [m/s²].
+    #[serde(default = "default_slant_anc")]
+    pub lateral_acceleration_m_s2: f64,
+    /// Slanted side.
+    #[serde(default)]
+    pub side: SlantSide,
+    /// Load case the figures are labelled with (the seed table `raildyn slant --load`
+    /// names; the vehicle is the scenario's).
+    #[serde(default = "default_slant_load")]
+    pub load: crate::analysis::LoadCase,
+    /// The reduced test (`raildyn slant --reduced`): the dynamic runs at the rig speed
+    /// only (no Fig. 4.2 speeds), no doubled reading, no EN 14363 twist, 6 quasi-static
+    /// steps.
+    #[serde(default)]
+    pub reduced: bool,
+}
+
+impl Default for SlantAnalysis {
+    fn default() -> Self {
+        Self {
+            rig_speed_m_s: default_rig_speed(),
+            bogie_twist_m: default_bogie_twist(),
+            bogie_raise_share: default_raise_share(),
+            lateral_acceleration_m_s2: default_slant_anc(),
+            side: SlantSide::Right,
+            load: default_slant_load(),
+            reduced: false,
+        }
+    }
+}
+
+fn default_rig_speed() -> f64 {
+    crate::analysis::slant::SlantSettings::default().rig_speed
+}
+fn default_bogie_twist() -> f64 {
+    crate::analysis::slant::SlantSettings::default().bogie_twist
+}
+fn default_raise_share() -> f64 {
+    crate::analysis::slant::SlantSettings::default().bogie_raise_share
+}
+fn default_slant_anc() -> f64 {
+    crate::analysis::slant::SlantSettings::default().lateral_acceleration
+}
+fn default_slant_load() -> crate::analysis::LoadCase {
+    crate::analysis::LoadCase::Tare
+}
+
+impl SlantAnalysis {
+    /// The slant settings of the analysis (those of `raildyn slant` with the same flags).
+    pub fn settings(&self) -> crate::analysis::slant::SlantSettings {
+        let mut s = crate::analysis::slant::SlantSettings {
+            rig_speed: self.rig_speed_m_s,
+            lateral_acceleration: self.lateral_acceleration_m_s2,
+            bogie_twist: self.bogie_twist_m,
+            bogie_raise_share: self.bogie_raise_share,
+            side: match self.side {
+                SlantSide::Right => crate::track::Side::Right,
+                SlantSide::Left => crate::track::Side::Left,
+            },
+            ..Default::default()
+        };
+        if self.reduced {
+            s.fig42_speeds = Vec::new();
+            s.doubled_reading = false;
+            s.en14363 = false;
+            s.quasi_static_steps = 6;
+        }
+        s
+    }
+
+    /// The figures of a slant test as JSON (`raildyn slant --json` without the seed's
+    /// comparison): loads [N], ΔQ/Q0 per wheel (unloading positive), the runs' settling.
+    pub fn json(
+        &self,
+        m: &crate::model::Model,
+        r: &crate::analysis::slant::SlantResult,
+    ) -> serde_json::Value {
+        let mut v = crate::report::slant::SlantComparison {
+            load: self.load,
+            result: r,
+            seed: None,
+        }
+        .json();
+        v["frame"] = match crate::model::flexible_frame::twist_stiffness_of(m) {
+            Some(k) => serde_json::json!({"kind": "flexible", "twist_stiffness_n_m_rad": k}),
+            None => serde_json::json!({"kind": "rigid"}),
+        };
+        v
+    }
 }
 
 /// `kind = "curving"`.
@@ -130,6 +249,7 @@ impl Analysis {
             Analysis::CriticalSpeed(_) => "critical_speed",
             Analysis::Eigen(_) => "eigen",
             Analysis::Curving(_) => "curving",
+            Analysis::Slant(_) => "slant",
         }
     }
 
@@ -230,6 +350,42 @@ impl Analysis {
                     e(
                         "half_wheelbase_m",
                         format!("must be in (0, 10) m, got {}", fmt_num(c.half_wheelbase_m)),
+                    );
+                }
+            }
+            Analysis::Slant(a) => {
+                let (lo, hi) = crate::analysis::slant::RIG_SPEED_RANGE;
+                if !(a.rig_speed_m_s.is_finite() && (lo..=hi).contains(&a.rig_speed_m_s)) {
+                    e(
+                        "rig_speed_m_s",
+                        format!(
+                            "must be an actuator speed in [{lo}, {hi}] m/s, got {}",
+                            fmt_num(a.rig_speed_m_s)
+                        ),
+                    );
+                }
+                if !(a.bogie_twist_m.is_finite() && (0.0..=0.1).contains(&a.bogie_twist_m)) {
+                    e(
+                        "bogie_twist_m",
+                        format!("must be in [0, 0.1] m, got {}", fmt_num(a.bogie_twist_m)),
+                    );
+                }
+                if !(a.bogie_raise_share.is_finite() && (0.0..=1.0).contains(&a.bogie_raise_share))
+                {
+                    e(
+                        "bogie_raise_share",
+                        format!("must be in [0, 1], got {}", fmt_num(a.bogie_raise_share)),
+                    );
+                }
+                if !(a.lateral_acceleration_m_s2.is_finite()
+                    && a.lateral_acceleration_m_s2.abs() < 10.0)
+                {
+                    e(
+                        "lateral_acceleration_m_s2",
+                        format!(
+                            "must be below 10 m/s² in magnitude, got {}",
+                            fmt_num(a.lateral_acceleration_m_s2)
+                        ),
                     );
                 }
             }
@@ -346,6 +502,12 @@ pub fn run_point(s: &Scenario, analysis: &Analysis) -> Outcome {
             Ok(r) => json(serde_json::to_value(&r)),
             Err(e) => Outcome::failed(e),
         },
+        Analysis::Slant(a) => {
+            match crate::analysis::slant::run(&s.vehicle, &a.settings(), &mut |_, _| {}) {
+                Ok(r) => json(Ok(a.json(&s.vehicle, &r))),
+                Err(e) => Outcome::failed(e.to_string()),
+            }
+        }
         Analysis::Eigen(g) => {
             use crate::analysis::eigen::{
                 linear_critical_speed, scenario_modes, FrictionTreatment,
