@@ -530,9 +530,9 @@ case = [{ variant = "pads_in_shear" }]
 /// Catches a user's study file that runs another computation than the built-in study's
 /// same case (a named variant applied otherwise or not at all: the pads' shear stiffness
 /// in series lowers the critical speed of these short runs far below the baseline's,
-/// another reading or method), a study.json
-/// that forgets which file its cases came from, and a bad study file that is not an input
-/// error naming the file and the field.
+/// another reading or method), a study.json that forgets which file its cases came from,
+/// a bad study file that is not an input error naming the file and the field, and a study
+/// file taken for a sweep.
 #[test]
 fn a_user_study_file_runs_as_the_built_in_case() {
     let d = temp_dir("study-file");
@@ -602,4 +602,8 @@ fn a_user_study_file_runs_as_the_built_in_case() {
             && e.contains("pads_in_shear"),
         "{e}"
     );
+    // a study file is not a sweep: `raildyn sweep` says how to run it
+    let o = sweep(&[&file, "--dry-run"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--study-file"), "{}", stderr(&o));
 }

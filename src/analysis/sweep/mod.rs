@@ -238,6 +238,16 @@ pub fn load(path: &Path) -> Result<Sweep, InputErrors> {
 /// Parse and resolve a sweep file's text read from `name`; its scenario file is looked
 /// up relative to `dir` (or is an embedded scenario).
 pub fn parse(text: &str, name: &str, dir: &Path) -> Result<Sweep, InputErrors> {
+    if let Ok(t) = toml::from_str::<toml::Table>(text) {
+        if t.contains_key("study") && !t.contains_key("sweep") {
+            return Err(one(
+                name,
+                "study",
+                "this is a study file (a [study] table and its [[group]]s of cases), not a \
+                 sweep: run it with `raildyn stability --study-file FILE` (docs/stability.md §4)",
+            ));
+        }
+    }
     let de = toml::Deserializer::parse(text).map_err(|e| toml_error(name, text, &e, ""))?;
     let f: SweepFileIn = serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
