@@ -497,6 +497,14 @@ fn check_settings(f: &FileSettings, name: &str) -> Vec<InputError> {
             );
         }
     }
+    if let Some(file) = &f.study_file {
+        if file.is_empty() || file.chars().count() > MAX_NOTE_CHARS {
+            e(
+                "study_file",
+                format!("must name a file in 1 to {MAX_NOTE_CHARS} characters"),
+            );
+        }
+    }
     let s = &f.search;
     let vmax = crate::scenario::MAX_SPEED;
     let (lo, hi) = s.range;
@@ -878,6 +886,10 @@ mod tests {
             "duration_s",
         );
         bad(&|v| v["version"] = 1.into(), "version");
+        bad(
+            &|v| v["settings"]["study_file"] = "x".repeat(5000).into(),
+            "settings.study_file",
+        );
         // shards: equal settings, a duplicate with another result is refused
         let a = parse(&text(&[result(0, 62.0)]), "a").unwrap();
         let b = parse(&text(&[result(0, 62.0), result(1, 50.0)]), "b").unwrap();
