@@ -8,13 +8,14 @@ use crate::csvfile::{self, Cell};
 use super::document::{pct, sig, Artifact, Section, Table};
 use super::plot::{Chart, Series};
 use crate::analysis::slant::{DynamicRun, SlantKind, SlantResult, WheelBreakdown};
+use crate::analysis::LoadCase;
 use crate::seed::{SlantTable, EN14363_LIMIT, ORE_B55_LIMIT, SLANT_WHEELS};
 
 /// One load case of the slant study beside its seed table.
 #[derive(Debug, Clone, Copy)]
 pub struct SlantComparison<'a> {
-    /// `tare` or `laden`.
-    pub load: &'a str,
+    /// Load case.
+    pub load: LoadCase,
     /// Our results.
     pub result: &'a SlantResult,
     /// The seed's table for this load case, when the wheel layout matches it.
@@ -58,7 +59,7 @@ impl SlantComparison<'_> {
 
     /// Number of the seed table of this load case.
     fn table_number(&self) -> &'static str {
-        if self.load == "laden" {
+        if self.load == LoadCase::Laden {
             "4.2"
         } else {
             "4.1"
@@ -100,81 +101,7 @@ impl SlantComparison<'_> {
     /// JSON: loads in N (as every command), ratios, quasi-static loads and pass/fail.
     pub fn json(&self) -> Value {
         let r = self.result;
-        let total = r.total_ratio();
-        let mut out = json!({
-            "load": self.load,
-            "model": r.model,
-            "source": r.source,
-            "wheels": r.wheels,
-            "q0_n": r.q0.to_vec(),
-            "q_anc_n": r.q_anc.to_vec(),
-            "q1_n": r.q1.to_vec(),
-            "q2_n": r.q2.to_vec(),
-            "dq_total_ratio": total,
-            "limit": ORE_B55_LIMIT,
-            "limit_en14363": EN14363_LIMIT,
-            "pass": total.iter().map(|t| t.abs() <= ORE_B55_LIMIT).collect::<Vec<_>>(),
-            "pass_en14363": total.iter().map(|t| t.abs() <= EN14363_LIMIT).collect::<Vec<_>>(),
-            "dq_ratio": {"anc": r.ratio(&r.q_anc), "q1": r.ratio(&r.q1), "q2": r.ratio(&r.q2),
-                         "q1_quasi_static": r.ratio(&r.q1_quasi_static), "q2_quasi_static": r.ratio(&r.q2_quasi_static)},
-            "q1_quasi_static_n": r.q1_quasi_static.to_vec(),
-            "q2_quasi_static_n": r.q2_quasi_static.to_vec(),
-            "definitions": {"q1": "bogie twist: height difference Dz+ between the first and second wheel of one side (first up by share*Dz+, second down by the rest), dynamic at the rig speed",
-                            "q2": "slant between the pivots (one side of one bogie down by Dz*), dynamic at the rig speed",
-                            "dq": "Q0 - Q, unloading positive"},
-            "rig_speed_m_s": r.settings.rig_speed,
-            "lateral_acceleration_m_s2": r.settings.lateral_acceleration,
-            "bogie_twist_m": r.settings.bogie_twist,
-            "bogie_raise_share": r.settings.bogie_raise_share,
-            "pivot_slant_m": r.settings.pivot_slant,
-            "completed": r.completed(),
-            "settled": r.settled(),
-            "runs": r.runs.iter().map(|run| json!({
-                "slant": run.kind.name(), "speed_m_s": run.speed,
-                "t_ramp_end_s": run.t_ramp_end,
-                "q_ramp_end_n": run.q_ramp_end.to_vec(), "q_settled_n": run.q_final.to_vec(),
-                "load_sum_error": run.settling.load_sum_error,
-                "drift": if run.settling.drift.is_finite() { json!(run.settling.drift) } else { json!("not measured") },
-                "swing": run.settling.swing, "settled": run.settling.settled,
-                "max_load_n": run.q.iter().flatten().copied().fold(0.0, f64::max),
-            })).collect::<Vec<_>>(),
-        });
-        if let Some(d) = &r.bogie_doubled {
-            out["bogie_doubled"] = json!({
-                "definition": "the study's reading: first wheel up and second down by Dz+ each (difference 2 Dz+)",
-                "q_n": d.dynamic.to_vec(), "q_quasi_static_n": d.quasi_static.to_vec(),
-                "dq_ratio": r.ratio(&d.dynamic), "dq_ratio_quasi_static": r.ratio(&d.quasi_static),
-                "dq_total_ratio": r.total_ratio_doubled(),
-                "pass": r.total_ratio_doubled().unwrap_or_default().iter().map(|t| *t <= ORE_B55_LIMIT).collect::<Vec<_>>(),
-            });
-        }
-        if let Some(w) = &r.warp {
-            out["warp_closed_form"] = json!({
-                "k_box_n_m": w.k_box, "spring_half_spacing_m": w.spring_half_spacing,
-                "contact_half_spacing_m": w.contact_half_spacing,
-                "dq_ratio_standard": w.dq(r.settings.bogie_twist) / r.q0[0],
-                "dq_ratio_doubled": w.dq(2.0 * r.settings.bogie_twist) / r.q0[0],
-            });
-        }
-        if let Some((e, c)) = &r.en14363 {
-            let ratio = r.ratio(&c.dynamic);
-            out["en14363"] = json!({
-                "twist": e, "limit": EN14363_LIMIT,
-                "q_n": c.dynamic.to_vec(), "q_quasi_static_n": c.quasi_static.to_vec(),
-                "dq_ratio": ratio, "dq_ratio_quasi_static": r.ratio(&c.quasi_static),
-                "pass": ratio.iter().map(|x| *x <= EN14363_LIMIT).collect::<Vec<_>>(),
-            });
-        }
-        let label = format!(
-            "{}{}",
-            r.settings.bogie_wheelsets[1],
-            r.settings.side.digit()
-        );
-        out["breakdown"] = json!({
-            "wheel": label,
-            "standard": r.breakdown(&label, false),
-            "doubled": r.breakdown(&label, true),
-        });
+        let mut out = r.json(self.load);
         if let Some(t) = self.seed() {
             let bogie = t.bogie_slant_kn();
             let pivot = t.pivot_slant_kn();
@@ -921,7 +848,11 @@ impl SlantComparison<'_> {
             title: format!(
                 "Slant tests, {} (seed §4.1, Table {})",
                 self.load,
-                if self.load == "laden" { "4.2" } else { "4.1" }
+                if self.load == LoadCase::Laden {
+                    "4.2"
+                } else {
+                    "4.1"
+                }
             ),
             ..Default::default()
         };
