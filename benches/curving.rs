@@ -21,8 +21,9 @@ fn bench(c: &mut Criterion) {
             black_box(r.wheelsets[0].max_sum_y_n)
         })
     });
-    let base =
-        |load: &str| scenario::embedded(&format!("y25_{load}_straight")).map_err(|e| e.to_string());
+    let base = |load: &str| {
+        scenario::embedded(&format!("y25_{load}_straight")).map_err(raildyn::Error::from)
+    };
     g.bench_function("study_tables_8_runs", |b| {
         b.iter(|| {
             let out = run_all(&base, 0.9, &|| {});

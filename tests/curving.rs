@@ -94,8 +94,9 @@ fn sliding_mean_of_a_ramp() {
 #[test]
 fn study_tables_keep_the_seed_trends() {
     use raildyn::analysis::curving_study::{run_all, tables};
-    let base =
-        |load: &str| scenario::embedded(&format!("y25_{load}_straight")).map_err(|e| e.to_string());
+    let base = |load: &str| {
+        scenario::embedded(&format!("y25_{load}_straight")).map_err(raildyn::Error::from)
+    };
     let out = run_all(&base, 0.9, &|| {});
     for (run, res) in &out {
         assert!(res.is_ok(), "{run:?}: {:?}", res.as_ref().err());

@@ -103,20 +103,18 @@ pub type Outcome = (Run, crate::Result<CurvingResult>);
 
 /// Run every case in parallel; `base(load)` is the load case's scenario.
 pub fn run_all(
-    base: &(dyn Fn(&str) -> Result<Scenario, String> + Sync),
+    base: &(dyn Fn(&str) -> crate::Result<Scenario> + Sync),
     half_wheelbase: f64,
     done: &(dyn Fn() + Sync),
 ) -> Vec<Outcome> {
     runs()
         .into_par_iter()
         .map(|run| {
-            let res = base(run.load.name())
-                .map_err(|e| crate::Error::analysis("curving study", e))
-                .and_then(|b| {
-                    let name = format!("curve_r{:.0}", run.radius_m);
-                    let track = crate::track::geometry_file::embedded(&name)?;
-                    curving_run(&run.level.apply(&b), track, &name, 0.6, half_wheelbase)
-                });
+            let res = base(run.load.name()).and_then(|b| {
+                let name = format!("curve_r{:.0}", run.radius_m);
+                let track = crate::track::geometry_file::embedded(&name)?;
+                curving_run(&run.level.apply(&b), track, &name, 0.6, half_wheelbase)
+            });
             done();
             (run, res)
         })

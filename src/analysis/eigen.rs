@@ -292,10 +292,11 @@ fn hunting_real(
     s: &crate::scenario::Scenario,
     friction: FrictionTreatment,
     v: f64,
-) -> Result<Option<(f64, f64)>, String> {
+) -> crate::Result<Option<(f64, f64)>> {
     let mut s = s.clone();
     s.speed = crate::track::frame::SpeedProfile::Constant { speed: v };
-    let r = scenario_modes(&s, friction).map_err(|e| format!("at {v} m/s: {e}"))?;
+    let r = scenario_modes(&s, friction)
+        .map_err(|e| crate::Error::analysis(format!("eigen analysis at {v} m/s"), e))?;
     Ok(r.hunting.map(|m| (m.real, m.frequency_hz)))
 }
 
@@ -306,7 +307,7 @@ pub fn linear_critical_speed(
     friction: FrictionTreatment,
     lo: f64,
     hi: f64,
-) -> Result<Critical, String> {
+) -> crate::Result<Critical> {
     let none = |note: String| Critical {
         speed_m_s: None,
         frequency_hz: None,

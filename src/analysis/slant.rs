@@ -174,15 +174,15 @@ impl Default for SlantSettings {
 
 impl SlantSettings {
     /// Check the settings a user can set: finite, physically plausible values.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), SlantError> {
         let (lo, hi) = RIG_SPEED_RANGE;
         for (name, v) in std::iter::once(("rig_speed", self.rig_speed))
             .chain(self.fig42_speeds.iter().map(|v| ("fig42_speeds", *v)))
         {
             if !(v.is_finite() && (lo..=hi).contains(&v)) {
-                return Err(format!(
+                return Err(SlantError::Settings(format!(
                     "{name}: the rig speed must lie between {lo} and {hi} m/s, got {v}"
-                ));
+                )));
             }
         }
         let checks = [
@@ -202,7 +202,9 @@ impl SlantSettings {
         ];
         for (name, v, lo, hi) in checks {
             if !(v.is_finite() && (lo..=hi).contains(&v)) {
-                return Err(format!("{name}: must lie between {lo} and {hi}, got {v}"));
+                return Err(SlantError::Settings(format!(
+                    "{name}: must lie between {lo} and {hi}, got {v}"
+                )));
             }
         }
         Ok(())
@@ -1015,7 +1017,7 @@ pub fn run(
     s: &SlantSettings,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<SlantResult, SlantError> {
-    s.validate().map_err(SlantError::Settings)?;
+    s.validate()?;
     let mut rs = RigSystem::new(model, &s.rig, &|_| TimeFunction::Constant { value: 0.0 })?;
     progress("static", 0.0);
     let (y0, q0, _) = rs

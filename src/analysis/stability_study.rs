@@ -492,7 +492,7 @@ fn run_applied(s: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
                         r.speed_start_m_s, r.deceleration_m_s2, r.note
                     );
                 }
-                Err(e) => out.note = e,
+                Err(e) => out.note = e.to_string(),
             }
             out
         }
@@ -509,7 +509,7 @@ fn run_applied(s: &Scenario, case: &Case, st: &StudySettings) -> CaseResult {
                     out.frequency_hz = c.frequency_hz;
                     out.note = c.note;
                 }
-                Err(e) => out.note = e,
+                Err(e) => out.note = e.to_string(),
             }
             out
         }

@@ -199,13 +199,15 @@ pub(crate) use crate::error::fmt_num;
 /// before the parallel runs.
 pub(crate) fn scenario_lookup<'a>(
     bases: &'a [(&'static str, crate::scenario::Scenario)],
-) -> impl Fn(&str) -> Result<crate::scenario::Scenario, String> + Sync + 'a {
+) -> impl Fn(&str) -> crate::Result<crate::scenario::Scenario> + Sync + 'a {
     move |load| {
         bases
             .iter()
             .find(|(l, _)| *l == load)
             .map(|(_, s)| s.clone())
-            .ok_or_else(|| format!("no scenario for load {load}"))
+            .ok_or_else(|| {
+                crate::Error::analysis("scenario lookup", format!("no scenario for {load}"))
+            })
     }
 }
 

@@ -324,7 +324,7 @@ fn run_study(a: &Args, which: Study, search: SearchSettings) -> Result<ExitCode>
         }
     }
     let lookup = super::scenario_lookup(&bases);
-    let base = |key: &str| lookup(key).map_err(|e| crate::Error::analysis("stability study", e));
+    let base = |key: &str| lookup(key);
     let settings = StudySettings {
         search,
         eigen_range: (search.range.0, search.range.1),

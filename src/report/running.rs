@@ -66,14 +66,14 @@ pub fn stability_section(study: Option<&super::stability::StudyResult>) -> Resul
     let st = search_settings();
     let loads = LoadCase::ALL;
     let seeds = [65.0, 61.0];
-    let found: Vec<(Scenario, Result<SpeedSearch, String>)> = {
+    let found: Vec<(Scenario, crate::Result<SpeedSearch>)> = {
         use rayon::prelude::*;
         loads
             .par_iter()
             .map(|l| {
                 let base = scenario::embedded(&format!("y25_{l}_straight"))?;
                 let r = scenario_critical_speed(&base, &st, false, &|_, _| {})
-                    .map_err(|e| e.to_string());
+                    .map_err(crate::Error::from);
                 Ok::<_, crate::Error>((base, r))
             })
             .collect::<Result<Vec<_>>>()?
@@ -240,8 +240,9 @@ pub fn curving_section() -> Result<Section> {
         ..Default::default()
     };
     sec.paragraph("Non-canted curves entered through a clothoid, V = √(0.6 m/s²·R), quantities at the middle of the circular part (20 m means) and over the run. Level I = equivalent conicity 0.2 with Polach's creep and a 5 mm flange stop; Level III = S1002 on UIC60 1:40 with FASTSIM. The mapping and every deviation: docs/curving.md. On R ≤ 200 m Level III tabulates the contact in wheelset yaw as well (±2Ψ0, at least 10 mrad).");
-    let base =
-        |load: &str| scenario::embedded(&format!("y25_{load}_straight")).map_err(|e| e.to_string());
+    let base = |load: &str| -> Result<Scenario> {
+        Ok(scenario::embedded(&format!("y25_{load}_straight"))?)
+    };
     let out = curving_study::run_all(&base, 0.9, &|| {});
     let rows = curving_study::tables(&out);
     let mut t = Table::new(&[

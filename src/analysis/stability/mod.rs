@@ -246,10 +246,10 @@ pub const EXTENSIONS: u32 = 2;
 /// while its stable verdict is provisional under the hunting criterion of `c` (at most
 /// [`EXTENSIONS`] doublings); its `duration_s` is that of the run judged.
 pub fn until_decided(
-    mut measure: impl FnMut(f64) -> Result<DecayMeasure, String>,
+    mut measure: impl FnMut(f64) -> crate::Result<DecayMeasure>,
     duration: f64,
     c: &DecayCriterion,
-) -> Result<DecayMeasure, String> {
+) -> crate::Result<DecayMeasure> {
     let mut d = duration;
     let mut m = measure(d)?;
     let mut doublings = 0;
@@ -294,6 +294,11 @@ pub struct SpeedSearch {
     pub runs: Vec<(f64, DecayMeasure)>,
 }
 
+/// A run of a search that could not be judged: why, as the library's error.
+pub(crate) fn run_failed(reason: impl std::fmt::Display) -> crate::Error {
+    crate::Error::analysis("stability run", reason)
+}
+
 /// Why a search failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SearchError {
@@ -329,7 +334,7 @@ pub enum SearchError {
 /// unstable) within [v_min, v_max], then bisect the bracket to `tolerance` [m/s]. Runs
 /// are cached by speed; `run(V)` makes one run and measures it.
 pub fn search_critical_speed(
-    mut run: impl FnMut(f64) -> Result<DecayMeasure, String>,
+    mut run: impl FnMut(f64) -> crate::Result<DecayMeasure>,
     start: f64,
     step: f64,
     range: (f64, f64),
@@ -354,7 +359,7 @@ pub fn search_critical_speed(
 /// the sequential search's, so the bracket and the critical speed are identical; a
 /// speculative run whose speed is never needed is listed with the others.
 pub fn search_critical_speed_speculative(
-    run: impl Fn(f64) -> Result<DecayMeasure, String> + Sync,
+    run: impl Fn(f64) -> crate::Result<DecayMeasure> + Sync,
     threshold: Option<f64>,
     start: f64,
     step: f64,
@@ -381,7 +386,7 @@ pub const MIN_RESOLUTION: f64 = 1e-5;
 /// amplitude the bisection's guess interpolates to (see
 /// [`search_critical_speed_speculative`]).
 fn search_core(
-    mut runs: impl FnMut(&[f64]) -> Vec<Result<DecayMeasure, String>>,
+    mut runs: impl FnMut(&[f64]) -> Vec<crate::Result<DecayMeasure>>,
     speculate: bool,
     threshold: Option<f64>,
     start: f64,
@@ -414,8 +419,11 @@ fn search_core(
             }
         }
         let m = needed
-            .unwrap_or_else(|| Err("no run made".into()))
-            .map_err(|reason| SearchError::Run { speed: v, reason })?;
+            .unwrap_or_else(|| Err(run_failed("no run made")))
+            .map_err(|e| SearchError::Run {
+                speed: v,
+                reason: e.to_string(),
+            })?;
         cache.insert(key(v), (v, m));
         Ok(m.stable)
     };
@@ -603,7 +611,7 @@ pub fn judged_run(
     base: &crate::scenario::Scenario,
     st: &SearchSettings,
     v: f64,
-) -> Result<DecayMeasure, String> {
+) -> crate::Result<DecayMeasure> {
     ensemble_verdict(st.ensemble, |k| {
         // member 0 is the scenario itself: no copy
         let perturbed;
@@ -612,7 +620,9 @@ pub fn judged_run(
         } else {
             let mut p = base.clone();
             let Some(i) = p.impulse.as_mut() else {
-                return Err("an ensemble perturbs the impulse: the scenario has none".into());
+                return Err(run_failed(
+                    "an ensemble perturbs the impulse: the scenario has none",
+                ));
             };
             i.peak *= ensemble_scale(k);
             perturbed = p;
@@ -627,8 +637,8 @@ pub fn judged_run(
 /// measure is returned with its [`ensemble_scale`].
 pub fn ensemble_verdict(
     ensemble: u32,
-    mut member: impl FnMut(u32) -> Result<DecayMeasure, String>,
-) -> Result<DecayMeasure, String> {
+    mut member: impl FnMut(u32) -> crate::Result<DecayMeasure>,
+) -> crate::Result<DecayMeasure> {
     let m = member(0)?;
     for k in 1..ensemble.clamp(1, MAX_ENSEMBLE) {
         if !m.stable {
@@ -703,7 +713,10 @@ pub fn tolerance_check(
     let verdict = |v: f64| {
         judged_run(&tight, st, v)
             .map(|m| m.stable)
-            .map_err(|reason| SearchError::Run { speed: v, reason })
+            .map_err(|e| SearchError::Run {
+                speed: v,
+                reason: e.to_string(),
+            })
     };
     Ok(ToleranceCheck {
         factor,
@@ -721,7 +734,7 @@ pub fn measure_run(
     st: &SearchSettings,
     v: f64,
     duration: f64,
-) -> Result<DecayMeasure, String> {
+) -> crate::Result<DecayMeasure> {
     let after = base
         .impulse
         .as_ref()
@@ -731,7 +744,7 @@ pub fn measure_run(
     let mut s = tightened(base, st.tighten);
     s.speed = crate::track::frame::SpeedProfile::Constant { speed: v };
     s.duration = duration;
-    let r = crate::analysis::running::run(&s, &mut |_| {}).map_err(|e| e.to_string())?;
+    let r = crate::analysis::running::run(&s, &mut |_| {})?;
     if let Some(f) = &r.failure {
         if f.reason.contains("derailment") {
             return Ok(DecayMeasure {
@@ -749,12 +762,14 @@ pub fn measure_run(
                 impulse_scale: 1.0,
             });
         }
-        return Err(format!("t = {:.3} s: {}", f.t, f.reason));
+        return Err(run_failed(format!("t = {:.3} s: {}", f.t, f.reason)));
     }
-    let h = r.history("wheelsets").ok_or("no wheelset history")?;
+    let h = r
+        .history("wheelsets")
+        .ok_or_else(|| run_failed("no wheelset history"))?;
     let k = h
         .index(&column)
-        .ok_or_else(|| format!("no wheelset {}", st.wheelset))?;
+        .ok_or_else(|| run_failed(format!("no wheelset {}", st.wheelset)))?;
     let (t, sv, y) = (h.column(0), h.column(1), h.column(k));
     let s_from = sv
         .iter()
@@ -798,7 +813,7 @@ pub fn scenario_critical_speed(
     if let Some(step) = st.scan {
         return scenario_scan(base, st, step, progress)?.as_search();
     }
-    let run_at = |v: f64| -> Result<DecayMeasure, String> {
+    let run_at = |v: f64| -> crate::Result<DecayMeasure> {
         let m = judged_run(base, st, v)?;
         progress(v, &m);
         Ok(m)
@@ -825,7 +840,7 @@ mod tests {
 
     /// A run whose verdict switches at `vc`, with a final amplitude rising through the
     /// 4 mm threshold there (3 mm below, 5 mm above, linear in between over ±2 m/s).
-    fn fake_run(v: f64, vc: f64) -> Result<DecayMeasure, String> {
+    fn fake_run(v: f64, vc: f64) -> crate::Result<DecayMeasure> {
         let a = (4e-3 + 5e-4 * (v - vc)).clamp(3e-3, 5e-3);
         let mut m = decay_measure(
             &[0.0, 1.0, 2.0],
@@ -879,7 +894,7 @@ mod tests {
         assert!(!m.stable && made == 1);
         // a failed member fails the verdict; an ensemble of 0 is one run
         assert!(ensemble_verdict(3, |k| if k == 1 {
-            Err("boom".into())
+            Err(run_failed("boom"))
         } else {
             Ok(measure(true, 1e-3))
         })
@@ -894,12 +909,12 @@ mod tests {
     }
 
     /// The sequential search of the tests: from 40 m/s in 10 m/s steps over 5–100 m/s.
-    fn sequential(run: impl FnMut(f64) -> Result<DecayMeasure, String>) -> SpeedSearch {
+    fn sequential(run: impl FnMut(f64) -> crate::Result<DecayMeasure>) -> SpeedSearch {
         search_critical_speed(run, 40.0, 10.0, (5.0, 100.0), 0.25).unwrap()
     }
 
     /// The same search on both cores, guessing by the 4 mm threshold.
-    fn speculative(run: impl Fn(f64) -> Result<DecayMeasure, String> + Sync) -> SpeedSearch {
+    fn speculative(run: impl Fn(f64) -> crate::Result<DecayMeasure> + Sync) -> SpeedSearch {
         search_critical_speed_speculative(run, Some(4e-3), 40.0, 10.0, (5.0, 100.0), 0.25).unwrap()
     }
 
@@ -944,7 +959,7 @@ mod tests {
             };
             let failing = speculative(|v| {
                 if v == unneeded {
-                    Err("fails".into())
+                    Err(run_failed("fails"))
                 } else {
                     fake_run(v, vc)
                 }

@@ -106,12 +106,12 @@ pub fn ramp_down(
     speed_end: f64,
     deceleration: f64,
     amplitude: f64,
-) -> Result<RampDown, String> {
+) -> crate::Result<RampDown> {
     if !(speed_start > speed_end && speed_end > 0.0 && deceleration > 0.0) {
-        return Err(format!(
+        return Err(super::run_failed(format!(
             "need speed_start > speed_end > 0 and a positive deceleration, got {speed_start}, \
              {speed_end}, {deceleration}"
-        ));
+        )));
     }
     let mut s = base.clone();
     s.speed = crate::track::frame::SpeedProfile::Ramp {
@@ -119,11 +119,13 @@ pub fn ramp_down(
         acceleration: -deceleration,
     };
     s.duration = (speed_start - speed_end) / deceleration;
-    let r = crate::analysis::running::run(&s, &mut |_| {}).map_err(|e| e.to_string())?;
-    let h = r.history("wheelsets").ok_or("no wheelset history")?;
+    let r = crate::analysis::running::run(&s, &mut |_| {})?;
+    let h = r
+        .history("wheelsets")
+        .ok_or_else(|| super::run_failed("no wheelset history"))?;
     let k = h
         .index(&format!("y{wheelset}_m"))
-        .ok_or_else(|| format!("no wheelset {wheelset}"))?;
+        .ok_or_else(|| super::run_failed(format!("no wheelset {wheelset}")))?;
     let (t, y) = (h.column(0), h.column(k));
     let after = s.impulse.as_ref().map_or(0.0, |i| i.start + i.duration);
     let k0 = t.partition_point(|x| *x < after);

@@ -114,7 +114,7 @@ impl SpeedScan {
 /// (the tare wagon under a lateral acceleration hunts at 30–50 m/s and is stable again
 /// above: docs/stability.md §4).
 pub fn scan_stability(
-    run: impl Fn(f64) -> Result<DecayMeasure, String> + Sync,
+    run: impl Fn(f64) -> crate::Result<DecayMeasure> + Sync,
     step: f64,
     (v_min, v_max): (f64, f64),
     tolerance: f64,
@@ -139,9 +139,10 @@ pub fn scan_stability(
         });
     }
     let measured = |v: f64| {
-        run(v)
-            .map(|m| (v, m))
-            .map_err(|reason| SearchError::Run { speed: v, reason })
+        run(v).map(|m| (v, m)).map_err(|e| SearchError::Run {
+            speed: v,
+            reason: e.to_string(),
+        })
     };
     let grid: Vec<(f64, DecayMeasure)> = speeds
         .par_iter()
@@ -201,7 +202,7 @@ pub fn scenario_scan(
     step: f64,
     progress: &(dyn Fn(f64, &DecayMeasure) + Sync),
 ) -> Result<SpeedScan, SearchError> {
-    let run_at = |v: f64| -> Result<DecayMeasure, String> {
+    let run_at = |v: f64| -> crate::Result<DecayMeasure> {
         let m = judged_run(base, st, v)?;
         progress(v, &m);
         Ok(m)
@@ -215,7 +216,7 @@ mod tests {
     use crate::analysis::stability::{decay_measure, DecayCriterion};
 
     /// A measure with the given verdict.
-    fn measure(stable: bool) -> Result<DecayMeasure, String> {
+    fn measure(stable: bool) -> crate::Result<DecayMeasure> {
         let mut m = decay_measure(
             &[0.0, 1.0, 2.0],
             &[0.0, 1.0, 2.0],
@@ -283,7 +284,7 @@ mod tests {
         let e = scan_stability(
             |v| {
                 if v > 60.0 {
-                    Err("boom".into())
+                    Err(crate::analysis::stability::run_failed("boom"))
                 } else {
                     measure(v < 50.0)
                 }

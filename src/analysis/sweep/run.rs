@@ -522,7 +522,7 @@ pub fn run_point(s: &Scenario, analysis: &Analysis) -> Outcome {
             if let Some([lo, hi]) = g.critical_range_m_s {
                 match linear_critical_speed(s, f, lo, hi) {
                     Ok(c) => v["critical"] = serde_json::to_value(&c).unwrap_or_default(),
-                    Err(e) => return Outcome::failed(e),
+                    Err(e) => return Outcome::failed(e.to_string()),
                 }
             }
             json(Ok(v))
