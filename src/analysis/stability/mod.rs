@@ -299,6 +299,14 @@ pub(crate) fn run_failed(reason: impl std::fmt::Display) -> crate::Error {
     crate::Error::analysis("stability run", reason)
 }
 
+/// The reason of a failed run as a search reports it (`run at V m/s failed: reason`).
+pub(crate) fn run_reason(e: &crate::Error) -> String {
+    match e {
+        crate::Error::Analysis { reason, .. } => reason.clone(),
+        e => e.to_string(),
+    }
+}
+
 /// Why a search failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SearchError {
@@ -422,7 +430,7 @@ fn search_core(
             .unwrap_or_else(|| Err(run_failed("no run made")))
             .map_err(|e| SearchError::Run {
                 speed: v,
-                reason: e.to_string(),
+                reason: run_reason(&e),
             })?;
         cache.insert(key(v), (v, m));
         Ok(m.stable)
@@ -715,7 +723,7 @@ pub fn tolerance_check(
             .map(|m| m.stable)
             .map_err(|e| SearchError::Run {
                 speed: v,
-                reason: e.to_string(),
+                reason: run_reason(&e),
             })
     };
     Ok(ToleranceCheck {

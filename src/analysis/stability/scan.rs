@@ -141,7 +141,7 @@ pub fn scan_stability(
     let measured = |v: f64| {
         run(v).map(|m| (v, m)).map_err(|e| SearchError::Run {
             speed: v,
-            reason: e.to_string(),
+            reason: super::run_reason(&e),
         })
     };
     let grid: Vec<(f64, DecayMeasure)> = speeds
