@@ -4,11 +4,12 @@ use serde::{Deserialize, Serialize};
 
 /// Load case of the wagon (in files and JSON `"tare"` / `"laden"`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "snake_case")]
 pub enum LoadCase {
-    /// Empty wagon.
+    /// Empty wagon (Table 4.1).
     Tare,
-    /// Loaded wagon.
+    /// Loaded wagon (Table 4.2).
     Laden,
 }
 

@@ -6,10 +6,10 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 
 use super::run::{scenario_for, Args as RunArgs, ContactArg};
-use super::wagon::Load;
 use crate::analysis::eigen::{
     linear_critical_speed, scenario_modes, Critical, EigenResult, FrictionTreatment,
 };
+use crate::analysis::LoadCase;
 use crate::error::InputError;
 use crate::track::frame::SpeedProfile;
 
@@ -21,7 +21,7 @@ pub struct Args {
     pub scenario: Option<std::path::PathBuf>,
     /// Load case of the embedded default scenario.
     #[arg(long, value_enum, default_value = "tare")]
-    pub load: Load,
+    pub load: LoadCase,
     /// Vehicle model file instead of the scenario's.
     #[arg(long, value_name = "FILE")]
     pub model: Option<std::path::PathBuf>,

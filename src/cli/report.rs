@@ -10,10 +10,11 @@ use anyhow::{Context, Result};
 
 use super::axlebox::{load_models, run_case};
 use super::slant::run_study;
-use super::wagon::{load_wagon, Load};
+use super::wagon::load_wagon;
 use crate::analysis::axlebox::AxleboxSettings;
 use crate::analysis::slant::SlantSettings;
 use crate::analysis::stability_study::{self as study, StudySettings};
+use crate::analysis::LoadCase;
 use crate::contact::conicity::s1002_uic60_study;
 use crate::contact::validation::en15302_reference_cases;
 use crate::report::axlebox::AxleboxComparison;
@@ -245,16 +246,16 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
         );
     }
     let slant_settings = SlantSettings::default();
-    for load in [Load::Tare, Load::Laden] {
+    for load in LoadCase::ALL {
         let r = stages.run(&format!("slant tests, {}", load.name()), || {
             let m = load_wagon(None, load)?;
             Ok(run_study(&m, &slant_settings)?)
         })?;
         ok &= r.completed();
         let cmp = SlantComparison {
-            load: load.case(),
+            load,
             result: &r,
-            seed: Some(load.seed()),
+            seed: Some(super::wagon::seed_table(load)),
         };
         sections.push(cmp.section());
         appendix.push(cmp.friction_appendix());
@@ -316,7 +317,7 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
         "flexible bogie frame: slant tests over its stiffness",
         || {
             let mut sweeps = Vec::new();
-            for load in [Load::Tare, Load::Laden] {
+            for load in LoadCase::ALL {
                 let s = crate::analysis::frame_sweep::run_sweep(
                     load.name(),
                     &slant_settings,

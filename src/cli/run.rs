@@ -6,8 +6,8 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 
 use super::progress::Bars;
-use super::wagon::Load;
 use crate::analysis::running::{run, RunError, RunResult};
+use crate::analysis::LoadCase;
 use crate::error::InputError;
 use crate::report::document::{write_artifacts, Artifact};
 use crate::report::plot::{Chart, Series};
@@ -44,7 +44,7 @@ pub struct Args {
     pub scenario: Option<PathBuf>,
     /// Load case of the embedded default scenario (ignored with --scenario).
     #[arg(long, value_enum, default_value = "tare")]
-    pub load: Load,
+    pub load: LoadCase,
     /// Vehicle model file instead of the scenario's.
     #[arg(long, value_name = "FILE")]
     pub model: Option<PathBuf>,

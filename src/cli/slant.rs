@@ -161,7 +161,7 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
             SideArg::Right => SlantSide::Right,
             SideArg::Left => SlantSide::Left,
         },
-        load: args.wagon.load.case(),
+        load: args.wagon.load,
         reduced: args.reduced,
     }
     .settings();
@@ -171,7 +171,7 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
     let m = args.wagon.load_model()?;
     let r = run_study(&m, &settings)?;
     let cmp = SlantComparison {
-        load: args.wagon.load.case(),
+        load: args.wagon.load,
         result: &r,
         // the seed's tables hold for the right side, 1 m/s² and the default twist only
         seed: if settings.side == Side::Right
@@ -179,7 +179,7 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
             && (settings.bogie_twist - SlantSettings::default().bogie_twist).abs() < 1e-12
             && (settings.bogie_raise_share - 0.5).abs() < 1e-12
         {
-            Some(args.wagon.load.seed())
+            Some(super::wagon::seed_table(args.wagon.load))
         } else {
             None
         },

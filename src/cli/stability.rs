@@ -6,7 +6,6 @@ use std::process::ExitCode;
 use anyhow::Result;
 
 use super::run::{scenario_for, Args as RunArgs, ContactArg};
-use super::wagon::Load;
 use crate::analysis::eigen::{linear_critical_speed, FrictionTreatment};
 use crate::analysis::stability::{
     scenario_critical_speed, scenario_scan, tolerance_check, DecayCriterion, SearchSettings,
@@ -143,11 +142,11 @@ pub enum LoadsArg {
 
 impl LoadsArg {
     /// The load cases, tare first.
-    fn loads(self) -> &'static [Load] {
+    fn loads(self) -> &'static [LoadCase] {
         match self {
-            LoadsArg::Tare => &[Load::Tare],
-            LoadsArg::Laden => &[Load::Laden],
-            LoadsArg::Both => &[Load::Tare, Load::Laden],
+            LoadsArg::Tare => &[LoadCase::Tare],
+            LoadsArg::Laden => &[LoadCase::Laden],
+            LoadsArg::Both => &LoadCase::ALL,
         }
     }
 }
@@ -176,7 +175,7 @@ const CLI: &str = "<command line>";
 
 impl Args {
     /// The `raildyn run` flags that give this command's scenario for `load`.
-    fn run_args(&self, load: Load) -> RunArgs {
+    fn run_args(&self, load: LoadCase) -> RunArgs {
         RunArgs {
             scenario: self.scenario.clone(),
             load,
@@ -256,7 +255,7 @@ fn run_study(a: &Args, which: Study, search: SearchSettings) -> Result<ExitCode>
     }
     let loads = a.load.unwrap_or(LoadsArg::Both).loads();
     let method = a.method.unwrap_or(MethodArg::Both);
-    let load_cases: Vec<LoadCase> = loads.iter().map(|l| l.case()).collect();
+    let load_cases: Vec<LoadCase> = loads.to_vec();
     let names: Vec<&str> = load_cases.iter().map(|l| l.name()).collect();
     let (all, from) = match &a.study_file {
         Some(path) => (
@@ -318,7 +317,7 @@ fn run_study(a: &Args, which: Study, search: SearchSettings) -> Result<ExitCode>
         bases.push((load.name(), scenario_for(&a.run_args(load))?));
         // the eq. (15) reading of the axle-box guidance, under the study's tables
         if a.model.is_none() {
-            let key = study::Reading::Eq15.key(load.case());
+            let key = study::Reading::Eq15.key(load);
             let name = format!("y25_{key}_straight");
             bases.push((key, super::run::scenario_named(&a.run_args(load), &name)?));
         }

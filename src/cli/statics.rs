@@ -5,8 +5,9 @@ use std::process::ExitCode;
 use anyhow::Result;
 use serde_json::json;
 
-use super::wagon::{Load, WagonArgs};
+use super::wagon::WagonArgs;
 use crate::analysis::statics::static_loads;
+use crate::analysis::LoadCase;
 use crate::report::document::{sig, Table};
 use crate::track::RigSettings;
 
@@ -26,9 +27,9 @@ pub const LOAD_CASE_MATCH: f64 = 0.05;
 
 /// The seed load case whose eight wheel loads Q0 sum to `weight` [N] within
 /// [`LOAD_CASE_MATCH`], if any: a model file carries its load case in its masses.
-pub fn load_case_of_weight(weight: f64) -> Option<Load> {
-    [Load::Tare, Load::Laden].into_iter().find(|l| {
-        let total: f64 = l.seed().q0_kn.iter().sum::<f64>() * 1000.0;
+pub fn load_case_of_weight(weight: f64) -> Option<LoadCase> {
+    LoadCase::ALL.into_iter().find(|l| {
+        let total: f64 = super::wagon::seed_table(*l).q0_kn.iter().sum::<f64>() * 1000.0;
         ((weight - total) / total).abs() <= LOAD_CASE_MATCH
     })
 }
@@ -44,8 +45,11 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
     } else {
         Some(args.wagon.load)
     };
-    let case_name = case.map_or("model file (weight matches no seed load case)", Load::name);
-    let seed_q0 = case.map(|c| c.seed().q0_kn[0] * 1000.0);
+    let case_name = case.map_or(
+        "model file (weight matches no seed load case)",
+        LoadCase::name,
+    );
+    let seed_q0 = case.map(|c| super::wagon::seed_table(c).q0_kn[0] * 1000.0);
     if args.json {
         let mut v = json!({
             "load": case_name, "model": s.model, "source": s.source,
@@ -78,7 +82,7 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
         (Some(c), Some(q)) => format!(
             "seed Q0 = {:.3} kN (Table {})\n",
             q / 1000.0,
-            if c == Load::Tare { "4.1" } else { "4.2" }
+            if c == LoadCase::Tare { "4.1" } else { "4.2" }
         ),
         _ => "no seed comparison: the model's weight matches neither the tare nor the laden case of Tables 4.1/4.2\n".into(),
     };

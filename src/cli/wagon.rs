@@ -2,43 +2,17 @@
 
 use std::path::PathBuf;
 
+use crate::analysis::LoadCase;
 use crate::error::{InputError, InputErrors};
 use crate::model::flexible_frame::Frame;
 use crate::model::{self, Model};
 use crate::seed::{SlantTable, TABLE_4_1, TABLE_4_2};
 
-/// Load case of the embedded Y25 wagon.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Load {
-    /// Empty wagon (Table 4.1).
-    Tare,
-    /// Loaded wagon (Table 4.2).
-    Laden,
-}
-
-impl Load {
-    /// Lower-case name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Load::Tare => "tare",
-            Load::Laden => "laden",
-        }
-    }
-
-    /// The load case.
-    pub fn case(self) -> crate::analysis::LoadCase {
-        match self {
-            Load::Tare => crate::analysis::LoadCase::Tare,
-            Load::Laden => crate::analysis::LoadCase::Laden,
-        }
-    }
-
-    /// The seed's slant table for this load case.
-    pub fn seed(self) -> &'static SlantTable {
-        match self {
-            Load::Tare => &TABLE_4_1,
-            Load::Laden => &TABLE_4_2,
-        }
+/// The seed's slant table of a load case (Table 4.1 tare, Table 4.2 laden).
+pub fn seed_table(load: LoadCase) -> &'static SlantTable {
+    match load {
+        LoadCase::Tare => &TABLE_4_1,
+        LoadCase::Laden => &TABLE_4_2,
     }
 }
 
@@ -58,7 +32,7 @@ pub struct WagonArgs {
     /// laden). With --model the file's wagon runs: `slant` compares it with this load's
     /// table, `static` with the table its weight matches.
     #[arg(long, value_enum, default_value = "tare")]
-    pub load: Load,
+    pub load: LoadCase,
     /// Wagon model file instead of the embedded Y25.
     #[arg(long, value_name = "FILE")]
     pub model: Option<PathBuf>,
@@ -102,7 +76,7 @@ impl WagonArgs {
 }
 
 /// The model: a user file, or the embedded Y25 wagon of the load case.
-pub fn load_wagon(path: Option<&PathBuf>, load: Load) -> Result<Model, InputErrors> {
+pub fn load_wagon(path: Option<&PathBuf>, load: LoadCase) -> Result<Model, InputErrors> {
     match path {
         Some(p) => {
             let m = model::load(p)?;
