@@ -107,3 +107,58 @@ fn wagon_modes_from_the_shared_jacobian_match_dense_differences() {
         shared.len()
     );
 }
+
+/// The eigen analysis linearises about the steady state at speed, not about a snapshot of a
+/// settling run: laden at 45 m/s with the friction removed, the undamped primary suspension
+/// still rings after a 1 s run, and that snapshot's hunting mode lies far from the steady
+/// one. `scenario_modes` must give the hunting mode of the steady state, which is the same
+/// whether its solve starts from rest or from the end of the settling run (1e-6), and the
+/// steady state must be unaccelerated (every body's rates below 1e-6 of gravity).
+#[test]
+fn eigen_linearises_about_the_steady_state() {
+    use raildyn::analysis::eigen::{remove_friction, scenario_modes, FrictionTreatment};
+    use raildyn::analysis::track_statics::{equilibrium_on_track, steady_state_on_track};
+    let mut s = raildyn::scenario::embedded("y25_laden_straight").unwrap();
+    s.impulse = None;
+    s.speed = SpeedProfile::Constant { speed: 45.0 };
+    let mut sys = raildyn::analysis::running::build(&s).unwrap().system;
+    remove_friction(&mut sys);
+    let settings = StaticSettings::default();
+    let (rest, _) = equilibrium_on_track(&sys, &settings).unwrap();
+    let run = raildyn::solver::integrate(&sys, &rest, 0.0, 1.0, 1.0, &s.ode, &mut |_| {});
+    let snapshot = run.trajectory.last().unwrap().to_vec();
+    let (steady, _) = steady_state_on_track(&sys, &snapshot, 1.0, &settings).unwrap();
+    let hunting = |t: f64, y: &[f64]| {
+        let m = modes(&sys, &linearise(&sys, t, y)).unwrap();
+        let h = least_damped_hunting(&m).expect("a hunting mode").clone();
+        (h.real, h.frequency_hz)
+    };
+    let at_snapshot = hunting(1.0, &snapshot);
+    let at_steady = hunting(1.0, &steady);
+    let r = scenario_modes(&s, FrictionTreatment::Removed).unwrap();
+    let h = r.hunting.expect("a hunting mode");
+    eprintln!(
+        "laden, 45 m/s, friction removed: hunting Re {:.5} at {:.4} Hz (steady from the \
+         settled run {:.5} at {:.4} Hz; the snapshot {:.5} at {:.4} Hz)",
+        h.real, h.frequency_hz, at_steady.0, at_steady.1, at_snapshot.0, at_snapshot.1
+    );
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * (1.0 + b.abs());
+    assert!(close(h.real, at_steady.0) && close(h.frequency_hz, at_steady.1));
+    // the rates at the steady state: no body accelerates, no coordinate drifts (the
+    // wheelsets' spin angles aside, whose rates are the spin perturbations)
+    let mut dy = vec![0.0; sys.n_states()];
+    let mut ws = raildyn::system::Workspace::new(&sys);
+    sys.rhs_into(1.0, &steady, &mut ws, &mut dy);
+    let nb = sys.n_bodies();
+    for b in 0..nb {
+        let u = sys.u_index(raildyn::bodies::BodyId(b));
+        for k in 0..6 {
+            assert!(dy[u + k].abs() < 1e-5, "body {b} rate {k}: {}", dy[u + k]);
+        }
+    }
+    // the test means something only if the snapshot is not the steady state
+    assert!(
+        (at_snapshot.0 - at_steady.0).abs() > 1e-3,
+        "the settling run has reached the steady state: the case no longer tells them apart"
+    );
+}

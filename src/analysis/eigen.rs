@@ -185,7 +185,9 @@ impl FrictionTreatment {
     }
 }
 
-/// Set every friction coefficient of `system` to zero.
+/// Set every friction coefficient of `system` to zero (friction surfaces and springs, the
+/// Lenoir axle boxes' faces, the centre plates' faces, a coupling's buffers, heads and draw
+/// gear).
 pub fn remove_friction(system: &mut System) {
     use crate::elements::Element;
     for e in &mut system.elements {
@@ -193,13 +195,20 @@ pub fn remove_friction(system: &mut System) {
             Element::FrictionSurface(f) => f.law.mu = 0.0,
             Element::FrictionSpring(f) => f.law.mu = 0.0,
             Element::AxleboxLenoir(a) => a.friction.mu = 0.0,
+            Element::CentreBowl(b) => b.friction.mu = 0.0,
+            Element::Coupling(c) => {
+                c.buffer_friction = 0.0;
+                c.head_friction = 0.0;
+                c.draw_friction = 0.0;
+            }
             _ => {}
         }
     }
 }
 
-/// Settling time before the linearisation: the run without impulse reaches its steady
-/// state (the wheelsets' spin perturbations balance the creep forces) [s].
+/// Settling time of the fallback run when the steady state cannot be solved from the
+/// equilibrium at rest: the run without impulse, after which the steady solve is tried
+/// again [s].
 pub const SETTLE_TIME: f64 = 1.0;
 
 /// Modes of a scenario's vehicle on straight track at its speed.
@@ -218,8 +227,15 @@ pub struct EigenResult {
     pub hunting: Option<Mode>,
 }
 
-/// Eigen analysis of a scenario at its (constant) speed: the vehicle brought to its
-/// equilibrium, settled for [`SETTLE_TIME`] without impulse, then linearised.
+/// Eigen analysis of a scenario at its (constant) speed, linearised about the steady state:
+/// the equilibrium at rest, then the steady state at speed
+/// ([`crate::analysis::track_statics::steady_state_on_track`]: every body unaccelerated in
+/// the track frame, each wheelset's spin perturbation balancing its creep). A snapshot of a
+/// settling run is no linearisation point: with the friction removed the primary suspension
+/// is undamped and its vertical modes keep ringing (80 µm of wheelset bounce after 1 s laden
+/// at 45 m/s), so the wheel loads, and with them the creep coefficients, depend on the phase
+/// the run ends at. When the steady solve fails from rest it is tried again after a settling
+/// run of [`SETTLE_TIME`].
 pub fn scenario_modes(
     s: &crate::scenario::Scenario,
     friction: FrictionTreatment,
@@ -231,38 +247,8 @@ pub fn scenario_modes(
     if friction == FrictionTreatment::Removed {
         remove_friction(&mut sys);
     }
-    let (y0, _) = crate::analysis::track_statics::equilibrium_on_track(
-        &sys,
-        &crate::solver::StaticSettings::default(),
-    )
-    .map_err(|e| crate::Error::analysis("eigen analysis: equilibrium on the track", e))?;
-    let run = crate::solver::integrate(
-        &sys,
-        &y0,
-        0.0,
-        SETTLE_TIME,
-        SETTLE_TIME,
-        &s.ode,
-        &mut |_| {},
-    );
-    let y = run
-        .trajectory
-        .last()
-        .filter(|_| matches!(run.outcome, crate::solver::Outcome::Completed))
-        .ok_or_else(|| match &run.outcome {
-            crate::solver::Outcome::Failed { t, element, reason } => {
-                crate::Error::from(crate::solver::SolveError {
-                    t: *t,
-                    element: element.clone(),
-                    reason: format!("the settling run before the linearisation: {reason}"),
-                })
-            }
-            crate::solver::Outcome::Completed => {
-                crate::Error::analysis("eigen analysis", "the settling run recorded no state")
-            }
-        })?
-        .to_vec();
-    let a = linearise(&sys, SETTLE_TIME, &y);
+    let (t, y) = steady_point(&sys, &s.ode)?;
+    let a = linearise(&sys, t, &y);
     let modes = modes(&sys, &a)?;
     let hunting = least_damped_hunting(&modes).cloned();
     Ok(EigenResult {
@@ -272,6 +258,38 @@ pub fn scenario_modes(
         modes,
         hunting,
     })
+}
+
+/// The linearisation point of [`scenario_modes`]: time and steady state.
+fn steady_point(sys: &System, ode: &crate::solver::OdeSettings) -> crate::Result<(f64, Vec<f64>)> {
+    use crate::analysis::track_statics::{equilibrium_on_track, steady_state_on_track};
+    let settings = crate::solver::StaticSettings::default();
+    let (y0, _) = equilibrium_on_track(sys, &settings)
+        .map_err(|e| crate::Error::analysis("eigen analysis: equilibrium on the track", e))?;
+    if let Ok((y, _)) = steady_state_on_track(sys, &y0, 0.0, &settings) {
+        return Ok((0.0, y));
+    }
+    let run = crate::solver::integrate(sys, &y0, 0.0, SETTLE_TIME, SETTLE_TIME, ode, &mut |_| {});
+    let settled = match (&run.outcome, run.trajectory.last()) {
+        (crate::solver::Outcome::Completed, Some(y)) => y.to_vec(),
+        (crate::solver::Outcome::Failed { t, element, reason }, _) => {
+            return Err(crate::solver::SolveError {
+                t: *t,
+                element: element.clone(),
+                reason: format!("the settling run before the steady solve: {reason}"),
+            }
+            .into())
+        }
+        _ => {
+            return Err(crate::Error::analysis(
+                "eigen analysis",
+                "the settling run recorded no state",
+            ))
+        }
+    };
+    let (y, _) = steady_state_on_track(sys, &settled, SETTLE_TIME, &settings)
+        .map_err(|e| crate::Error::analysis("eigen analysis: the steady state at speed", e))?;
+    Ok((SETTLE_TIME, y))
 }
 
 /// The linear critical speed, or why there is none in the range.
