@@ -162,3 +162,55 @@ fn eigen_linearises_about_the_steady_state() {
         "the settling run has reached the steady state: the case no longer tells them apart"
     );
 }
+
+/// Catches a friction element the "friction removed" treatment misses: on a two-wagon
+/// train (Lenoir faces, sidebearers, centre plates given μ = 0.2, buffers and draw gear)
+/// every friction coefficient is zero afterwards, and each kind was there to be zeroed.
+#[test]
+fn friction_removal_zeroes_every_friction_coefficient() {
+    use raildyn::analysis::eigen::remove_friction;
+    use raildyn::elements::Element;
+    let text = "name = \"train\"\nvehicle = \"y25_tare\"\ntrack = \"straight\"\nspeed = 20.0\n\
+         duration = 0.02\n[contact]\nlevel = \"conicity\"\nconicity = 0.2\nfriction = 0.3\n\
+         creep_law = \"polach\"\n[train]\nwagons = 2\nlength_over_buffers = 14.0\n";
+    let s = raildyn::scenario::parse(
+        text,
+        &raildyn::model::compose::Source::Embedded("friction removal test".into()),
+    )
+    .unwrap();
+    let mut sys = raildyn::analysis::running::build(&s).unwrap().system;
+    for e in &mut sys.elements {
+        if let Element::CentreBowl(b) = &mut e.element {
+            b.friction.mu = 0.2;
+        }
+    }
+    let before = |sys: &raildyn::system::System| -> Vec<(&'static str, f64)> {
+        sys.elements
+            .iter()
+            .filter_map(|e| match &e.element {
+                Element::FrictionSurface(f) => Some(("friction surface", f.law.mu)),
+                Element::FrictionSpring(f) => Some(("friction spring", f.law.mu)),
+                Element::AxleboxLenoir(a) => Some(("Lenoir face", a.friction.mu)),
+                Element::CentreBowl(b) => Some(("centre plate", b.friction.mu)),
+                Element::Coupling(c) => Some((
+                    "coupling",
+                    c.buffer_friction + c.head_friction + c.draw_friction,
+                )),
+                _ => None,
+            })
+            .collect()
+    };
+    let kinds: std::collections::BTreeSet<&str> = before(&sys)
+        .iter()
+        .filter(|(_, mu)| *mu > 0.0)
+        .map(|(k, _)| *k)
+        .collect();
+    assert!(
+        kinds.contains("centre plate") && kinds.contains("coupling") && kinds.len() >= 4,
+        "kinds with friction before: {kinds:?}"
+    );
+    remove_friction(&mut sys);
+    for (kind, mu) in before(&sys) {
+        assert_eq!(mu, 0.0, "{kind} keeps its friction");
+    }
+}
