@@ -91,6 +91,27 @@ fn bench_elements(c: &mut Criterion) {
             b.iter(|| black_box(e.evaluate(black_box(&input))))
         });
     }
+    // the Y25 centre plate (5 rings × 16 sectors), seated, tilted and turning: every
+    // quadrature point in contact and sliding
+    let bowl = Element::CentreBowl(CentreBowl {
+        radius: 0.15,
+        inner_radius: 0.0,
+        stiffness: 2e9,
+        damping: 2e5,
+        gap: 0.0,
+        friction: FrictionLaw { mu: 0.3, chi: 4e6 },
+        points: plate_quadrature(0.15, 0.0, 5, 16),
+    });
+    let seated = MarkerState {
+        position: Vec3::new(0.0, 0.0, -3e-4),
+        axes: rotation_from_cardan(&Vec3::new(5e-4, -3e-4, 0.01)),
+        velocity: Vec3::new(1e-3, -2e-3, 1e-4),
+        omega: Vec3::new(1e-3, 2e-3, 0.05),
+    };
+    let on_bowl = ElementInput::new(0.1, &seated, &j, &signals);
+    g.bench_function("centre_bowl", |b| {
+        b.iter(|| black_box(bowl.evaluate(black_box(&on_bowl))))
+    });
     g.finish();
 }
 

@@ -65,14 +65,23 @@ pub fn friction_force_1d(v: f64, normal: f64, mu: f64, chi: f64) -> f64 {
 /// Written as −v·χ/√(1 + (χ|v|/(μN))²), it is smooth through v = 0.
 #[inline]
 pub fn friction_force_2d(v: [f64; 2], normal: f64, mu: f64, chi: f64) -> [f64; 2] {
-    let speed = crate::math::norm2(v[0], v[1]);
     let limit = mu * normal;
-    if limit <= 0.0 || speed == 0.0 {
+    let speed2 = v[0] * v[0] + v[1] * v[1];
+    if limit <= 0.0 || (speed2 == 0.0 && v[0] == 0.0 && v[1] == 0.0) {
         return [0.0, 0.0];
     }
-    let a = chi * speed;
-    // factor = χ / √(1 + (a/L)²) = χ·L/√(L² + a²)
-    let factor = chi * limit / crate::math::norm2(limit, a);
+    // factor = χ / √(1 + (χ|v|/L)²) = χ·L/√(L² + χ²|v|²): one root, |v| itself unused
+    let a2 = chi * chi * speed2;
+    let l2 = limit * limit;
+    let root2 = l2 + a2;
+    let factor =
+        if root2.is_finite() && l2 > f64::MIN_POSITIVE && (a2 > f64::MIN_POSITIVE || a2 == 0.0) {
+            chi * limit / root2.sqrt()
+        } else {
+            // squares that overflow or underflow: the overflow-safe roots
+            let speed = crate::math::norm2(v[0], v[1]);
+            chi * limit / crate::math::norm2(limit, chi * speed)
+        };
     [-factor * v[0], -factor * v[1]]
 }
 
@@ -167,6 +176,30 @@ mod tests {
             let f1 = friction_force_1d(vx, n, mu, chi);
             prop_assert!(f1.abs() <= mu * n * (1.0 + 1e-12));
             prop_assert!(f1 * vx <= 0.0);
+        }
+
+        /// Catches a one-root evaluation of eq. (1) that departs from the law written with
+        /// |v| and an overflow-safe root (the form it replaced), at any magnitude of
+        /// velocity, load and slope, including squares that overflow or underflow.
+        #[test]
+        fn one_root_form_equals_the_reference(vx in -1.0f64..1.0, vy in -1.0f64..1.0,
+                                              ev in -200i32..200, n in 1e-3f64..1e6,
+                                              en in -150i32..150, mu in 0.0f64..1.0,
+                                              chi in 1.0f64..1e8) {
+            let (v, n) = ([vx * 10f64.powi(ev), vy * 10f64.powi(ev)], n * 10f64.powi(en));
+            let f = friction_force_2d(v, n, mu, chi);
+            let speed = crate::math::norm2(v[0], v[1]);
+            let limit = mu * n;
+            let reference = if limit <= 0.0 || speed == 0.0 {
+                [0.0, 0.0]
+            } else {
+                let k = chi * limit / crate::math::norm2(limit, chi * speed);
+                [-k * v[0], -k * v[1]]
+            };
+            for (a, b) in f.iter().zip(&reference) {
+                prop_assert!(a.is_finite());
+                prop_assert!((a - b).abs() <= 1e-14 * b.abs() + 1e-300, "{a} vs {b}");
+            }
         }
 
         /// Catches a law that is not monotone in the sliding speed.

@@ -110,7 +110,8 @@ pub struct CentreBowlOutput {
     pub contact_share: f64,
 }
 
-/// The plate's quadrature: `rings` × `sectors` points over the annulus [Rᵢ, R].
+/// The plate's quadrature: `rings` × `sectors` points over the annulus [Rᵢ, R] (a full
+/// disc's centre ring is one point).
 pub fn plate_quadrature(
     radius: f64,
     inner_radius: f64,
@@ -124,6 +125,16 @@ pub fn plate_quadrature(
     let mut points = Vec::with_capacity(rings * sectors);
     for (t, w) in nodes.iter().zip(&weights) {
         let rho = (s0 + 0.5 * (t + 1.0) * (s1 - s0)).max(0.0).sqrt();
+        if rho == 0.0 {
+            // a full disc's centre node: its sectors coincide, one point carries their
+            // shares (exact: a point's normal load and friction slope scale with its share)
+            points.push(PlatePoint {
+                x: 0.0,
+                y: 0.0,
+                share: 0.5 * w,
+            });
+            continue;
+        }
         for k in 0..sectors {
             let th = std::f64::consts::TAU * k as f64 / sectors as f64;
             points.push(PlatePoint {
@@ -142,18 +153,24 @@ impl CentreBowl {
     fn loads(&self, input: &ElementInput<'_>) -> (ElementOutput, CentreBowlOutput) {
         let (mi, mj) = (input.i, input.j);
         let rjt = mj.axes.transpose();
-        let (mut force, mut torque) = (Vec3::zeros(), Vec3::zeros());
+        // the plate's pose and motion relative to the bowl, in the bowl's (`j`) axes, once
+        // per evaluation: a point p of the plate is at d0 + R·p and slides at a + w × (R·p)
+        let r = rjt * mi.axes;
+        let (ex, ey) = (r.column(0).into_owned(), r.column(1).into_owned());
+        let rel = mi.position - mj.position;
+        let d0 = rjt * rel;
+        let a = rjt * (mi.velocity - mj.velocity - mj.omega.cross(&rel));
+        let w = rjt * (mi.omega - mj.omega);
+        let (mut force_j, mut torque_j) = (Vec3::zeros(), Vec3::zeros());
         let (mut energy, mut loss) = (0.0, 0.0);
         let mut out = CentreBowlOutput::default();
         for p in &self.points {
-            let arm = mi.axes * Vec3::new(p.x, p.y, 0.0);
-            let at = mi.position + arm;
-            let d = rjt * (at - mj.position);
-            let delta = -d[2] - self.gap;
+            let arm = ex * p.x + ey * p.y;
+            let delta = -(d0[2] + arm[2]) - self.gap;
             if delta <= 0.0 {
                 continue;
             }
-            let v = rjt * (mi.velocity + mi.omega.cross(&arm) - mj.velocity_at(&at));
+            let v = a + w.cross(&arm);
             let rate = -v[2];
             let elastic = p.share * self.stiffness * delta;
             let n = (elastic + p.share * self.damping * rate).max(0.0);
@@ -165,16 +182,16 @@ impl CentreBowl {
                 self.friction.chi * p.share,
             );
             let local = Vec3::new(f[0], f[1], n);
-            let fw = mj.axes * local;
-            force += fw;
-            torque += arm.cross(&fw);
+            force_j += local;
+            torque_j += arm.cross(&local);
             energy += 0.5 * elastic * delta;
             loss += (n - elastic) * rate - (f[0] * v[0] + f[1] * v[1]);
             out.normal += n;
             out.contact_share += p.share;
         }
-        let m = rjt * torque;
-        out.moment = [m[0], m[1], m[2]];
+        let force = mj.axes * force_j;
+        let torque = mj.axes * torque_j;
+        out.moment = [torque_j[0], torque_j[1], torque_j[2]];
         let loads = ElementOutput {
             force,
             torque,
@@ -364,6 +381,90 @@ mod tests {
             }
         }
         (hi, eval(e, &at(hi, roll, 0.0)).0)
+    }
+
+    /// The plate's loads written point by point in world axes over the full rings ×
+    /// sectors grid (the centre node repeated per sector): the reference the bowl-frame
+    /// evaluation must reproduce.
+    fn reference_loads(e: &CentreBowl, mi: &MarkerState, mj: &MarkerState) -> (Vec3, Vec3) {
+        let (nodes, weights) = lobatto(5);
+        let (s0, s1) = (e.inner_radius.powi(2), e.radius.powi(2));
+        let rjt = mj.axes.transpose();
+        let (mut force, mut torque) = (Vec3::zeros(), Vec3::zeros());
+        for (t, w) in nodes.iter().zip(&weights) {
+            let rho = (s0 + 0.5 * (t + 1.0) * (s1 - s0)).max(0.0).sqrt();
+            for k in 0..16 {
+                let th = std::f64::consts::TAU * k as f64 / 16.0;
+                let share = 0.5 * w / 16.0;
+                let arm = mi.axes * Vec3::new(rho * th.cos(), rho * th.sin(), 0.0);
+                let at = mi.position + arm;
+                let delta = -(rjt * (at - mj.position))[2] - e.gap;
+                if delta <= 0.0 {
+                    continue;
+                }
+                let v = rjt * (mi.velocity + mi.omega.cross(&arm) - mj.velocity_at(&at));
+                let n = (share * e.stiffness * delta - share * e.damping * v[2]).max(0.0);
+                let speed = v[0].hypot(v[1]);
+                let limit = e.friction.mu * n;
+                let kf = if limit > 0.0 && speed > 0.0 {
+                    e.friction.chi * share * limit / limit.hypot(e.friction.chi * share * speed)
+                } else {
+                    0.0
+                };
+                let fw = mj.axes * Vec3::new(-kf * v[0], -kf * v[1], n);
+                force += fw;
+                torque += arm.cross(&fw);
+            }
+        }
+        (force, torque)
+    }
+
+    /// Catches a bowl-frame evaluation (relative pose and motion taken once, the centre
+    /// node merged) that departs from the point-by-point world-frame sum: both markers
+    /// moving, tilted and yawed, the plate partly lifted and sliding, full and annular.
+    #[test]
+    fn bowl_frame_evaluation_equals_the_world_frame_sum() {
+        for (inner, z, roll, pitch) in [(0.0, -2e-4, 2e-3, -1e-3), (0.05, -1e-4, 0.0, 4e-3)] {
+            let mut e = bowl(inner, K, 3e5, 0.3, 5, 16);
+            e.friction.chi = 4e6;
+            let mj = MarkerState {
+                position: Vec3::new(0.3, -0.2, 0.9),
+                axes: rotation_from_cardan(&Vec3::new(0.01, -0.02, 0.4)),
+                velocity: Vec3::new(20.0, 0.01, -0.002),
+                omega: Vec3::new(0.05, -0.03, 0.02),
+            };
+            let local = Vec3::new(0.001, -0.002, z);
+            let mi = MarkerState {
+                position: mj.position + mj.axes * local,
+                axes: mj.axes * rotation_from_cardan(&Vec3::new(roll, pitch, 0.03)),
+                velocity: mj.velocity + Vec3::new(0.004, -0.003, 0.001),
+                omega: mj.omega + Vec3::new(-0.02, 0.04, 0.3),
+            };
+            let input = ElementInput::new(0.0, &mi, &mj, &[]);
+            let o = e.evaluate(&input);
+            let (f, t) = reference_loads(&e, &mi, &mj);
+            let b = e.breakdown(&input);
+            assert!(
+                b.contact_share > 0.05 && b.contact_share < 0.95,
+                "{}",
+                b.contact_share
+            );
+            assert!(
+                (o.force - f).norm() <= 1e-12 * f.norm(),
+                "{} vs {f}",
+                o.force
+            );
+            assert!(
+                (o.torque - t).norm() <= 1e-11 * t.norm(),
+                "{} vs {t}",
+                o.torque
+            );
+            let friction = (o.force - mj.axes * Vec3::new(0.0, 0.0, b.normal)).norm();
+            assert!(
+                friction > 1e-3 * b.normal,
+                "no sliding friction: {friction}"
+            );
+        }
     }
 
     /// Catches a plate that does not carry its load uniformly or has a spurious moment.
