@@ -100,7 +100,7 @@ fn bench_elements(c: &mut Criterion) {
         damping: 2e5,
         gap: 0.0,
         friction: FrictionLaw { mu: 0.3, chi: 4e6 },
-        points: plate_quadrature(0.15, 0.0, 5, 16),
+        quadrature: PlateQuadrature::annulus(0.15, 0.0, 5, 16),
     });
     let seated = MarkerState {
         position: Vec3::new(0.0, 0.0, -3e-4),
@@ -111,6 +111,15 @@ fn bench_elements(c: &mut Criterion) {
     let on_bowl = ElementInput::new(0.1, &seated, &j, &signals);
     g.bench_function("centre_bowl", |b| {
         b.iter(|| black_box(bowl.evaluate(black_box(&on_bowl))))
+    });
+    // the same plate frictionless (the Y25's): seated at every point, its closed form
+    let Element::CentreBowl(mut plain) = bowl.clone() else {
+        unreachable!()
+    };
+    plain.friction.mu = 0.0;
+    let plain = Element::CentreBowl(plain);
+    g.bench_function("centre_bowl_frictionless", |b| {
+        b.iter(|| black_box(plain.evaluate(black_box(&on_bowl))))
     });
     g.finish();
 }

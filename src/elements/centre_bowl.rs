@@ -95,8 +95,106 @@ pub struct CentreBowl {
     pub gap: f64,
     /// Friction of the plate faces (μ = 0: frictionless).
     pub friction: FrictionLaw,
-    /// Quadrature points (fixed at build; evaluation does not allocate).
-    pub points: Vec<PlatePoint>,
+    /// Quadrature points and their moments (fixed at build; evaluation does not allocate).
+    pub quadrature: PlateQuadrature,
+}
+
+/// A plate's quadrature points with their moments, kept consistent by construction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlateQuadrature {
+    points: Vec<PlatePoint>,
+    moments: PlateMoments,
+}
+
+impl PlateQuadrature {
+    /// The quadrature of `points`.
+    pub fn new(points: Vec<PlatePoint>) -> Self {
+        let moments = PlateMoments::of(&points);
+        Self { points, moments }
+    }
+
+    /// The standard rule over the annulus [Rᵢ, R] ([`plate_quadrature`]).
+    pub fn annulus(radius: f64, inner_radius: f64, rings: usize, sectors: usize) -> Self {
+        Self::new(plate_quadrature(radius, inner_radius, rings, sectors))
+    }
+
+    /// The points.
+    pub fn points(&self) -> &[PlatePoint] {
+        &self.points
+    }
+
+    /// Their share-weighted moments.
+    pub fn moments(&self) -> &PlateMoments {
+        &self.moments
+    }
+}
+
+/// Share-weighted moments of a plate's quadrature points: Σw, Σw·x, Σw·y, Σw·x², Σw·x·y,
+/// Σw·y² (plate axes).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlateMoments {
+    /// Σw [-].
+    pub m0: f64,
+    /// Σw·x [m].
+    pub mx: f64,
+    /// Σw·y [m].
+    pub my: f64,
+    /// Σw·x² [m²].
+    pub mxx: f64,
+    /// Σw·x·y [m²].
+    pub mxy: f64,
+    /// Σw·y² [m²].
+    pub myy: f64,
+    /// Largest distance of a point from the plate's centre [m].
+    pub reach: f64,
+}
+
+impl PlateMoments {
+    /// The moments of `points`.
+    pub fn of(points: &[PlatePoint]) -> Self {
+        points.iter().fold(Self::default(), |m, p| Self {
+            m0: m.m0 + p.share,
+            mx: m.mx + p.share * p.x,
+            my: m.my + p.share * p.y,
+            mxx: m.mxx + p.share * p.x * p.x,
+            mxy: m.mxy + p.share * p.x * p.y,
+            myy: m.myy + p.share * p.y * p.y,
+            reach: m.reach.max(p.x.hypot(p.y)),
+        })
+    }
+
+    /// Σw·f(p) for f affine in the plate coordinates, f = f0 + fx·x + fy·y.
+    #[inline]
+    fn linear(&self, f: [f64; 3]) -> f64 {
+        f[0] * self.m0 + f[1] * self.mx + f[2] * self.my
+    }
+
+    /// Σw·f(p)·(x, y) for f affine in the plate coordinates.
+    #[inline]
+    fn first(&self, f: [f64; 3]) -> [f64; 2] {
+        [
+            f[0] * self.mx + f[1] * self.mxx + f[2] * self.mxy,
+            f[0] * self.my + f[1] * self.mxy + f[2] * self.myy,
+        ]
+    }
+
+    /// Σw·f(p)² for f affine in the plate coordinates.
+    #[inline]
+    fn square(&self, f: [f64; 3]) -> f64 {
+        let [f0, fx, fy] = f;
+        f0 * f0 * self.m0
+            + 2.0 * f0 * (fx * self.mx + fy * self.my)
+            + fx * fx * self.mxx
+            + 2.0 * fx * fy * self.mxy
+            + fy * fy * self.myy
+    }
+
+    /// The smallest value of f affine over a disc of radius `reach` (a lower bound of f
+    /// at every point).
+    #[inline]
+    fn lower_bound(&self, f: [f64; 3]) -> f64 {
+        f[0] - self.reach * f[1].hypot(f[2])
+    }
 }
 
 /// What the plate does at one instant.
@@ -147,24 +245,73 @@ pub fn plate_quadrature(
     points
 }
 
+/// The plate's pose and motion relative to the bowl, in the bowl's (`j`) axes, taken once
+/// per evaluation: a point p of the plate is at d0 + R·p and slides at a + w × (R·p).
+#[derive(Debug, Clone, Copy)]
+struct Relative {
+    /// The plate's centre (marker `i`), world axes [m].
+    centre: Vec3,
+    /// The plate's x and y axes (columns of R = Aⱼᵀ·Aᵢ).
+    ex: Vec3,
+    ey: Vec3,
+    /// The plate's centre relative to the bowl's [m].
+    d0: Vec3,
+    /// Velocity of the plate's centre relative to the bowl's material point there [m/s].
+    a: Vec3,
+    /// Angular velocity of the plate relative to the bowl [rad/s].
+    w: Vec3,
+}
+
+impl Relative {
+    #[inline]
+    fn of(input: &ElementInput<'_>) -> Self {
+        let (mi, mj) = (input.i, input.j);
+        let rjt = mj.axes.transpose();
+        let r = rjt * mi.axes;
+        let rel = mi.position - mj.position;
+        Self {
+            centre: mi.position,
+            ex: r.column(0).into_owned(),
+            ey: r.column(1).into_owned(),
+            d0: rjt * rel,
+            a: rjt * (mi.velocity - mj.velocity - mj.omega.cross(&rel)),
+            w: rjt * (mi.omega - mj.omega),
+        }
+    }
+}
+
 impl CentreBowl {
     /// Loads on `i` (force, couple about `i`'s origin, world axes) and the breakdown.
     #[inline]
     fn loads(&self, input: &ElementInput<'_>) -> (ElementOutput, CentreBowlOutput) {
-        let (mi, mj) = (input.i, input.j);
-        let rjt = mj.axes.transpose();
-        // the plate's pose and motion relative to the bowl, in the bowl's (`j`) axes, once
-        // per evaluation: a point p of the plate is at d0 + R·p and slides at a + w × (R·p)
-        let r = rjt * mi.axes;
-        let (ex, ey) = (r.column(0).into_owned(), r.column(1).into_owned());
-        let rel = mi.position - mj.position;
-        let d0 = rjt * rel;
-        let a = rjt * (mi.velocity - mj.velocity - mj.omega.cross(&rel));
-        let w = rjt * (mi.omega - mj.omega);
+        let rel = Relative::of(input);
+        if self.friction.mu == 0.0 {
+            if let Some(seated) = self.seated(input.j, &rel) {
+                return seated;
+            }
+        }
+        self.summed(input.j, &rel)
+    }
+
+    /// The loads summed over the quadrature points one by one.
+    #[inline]
+    fn summed(
+        &self,
+        mj: &crate::bodies::MarkerState,
+        rel: &Relative,
+    ) -> (ElementOutput, CentreBowlOutput) {
+        let Relative {
+            centre,
+            ex,
+            ey,
+            d0,
+            a,
+            w,
+        } = *rel;
         let (mut force_j, mut torque_j) = (Vec3::zeros(), Vec3::zeros());
         let (mut energy, mut loss) = (0.0, 0.0);
         let mut out = CentreBowlOutput::default();
-        for p in &self.points {
+        for p in self.quadrature.points() {
             let arm = ex * p.x + ey * p.y;
             let delta = -(d0[2] + arm[2]) - self.gap;
             if delta <= 0.0 {
@@ -195,12 +342,65 @@ impl CentreBowl {
         let loads = ElementOutput {
             force,
             torque,
-            point: mi.position,
+            point: centre,
             signal: out.normal,
             power_loss: loss,
             energy,
         };
         (loads, out)
+    }
+
+    /// A frictionless plate seated at every point, in closed form: penetration δ and
+    /// closing rate are affine in the point's plate coordinates (the plate is rigid), so
+    /// every sum over the points (normal force, its moment, elastic energy, damping loss)
+    /// is one over the quadrature's moments ([`PlateMoments`]), exact to rounding. None
+    /// when a bound over the plate's disc cannot show that every point presses (δ > 0 and
+    /// k·δ + c·δ̇ ≥ 0): the points are then summed one by one.
+    #[inline]
+    fn seated(
+        &self,
+        mj: &crate::bodies::MarkerState,
+        rel: &Relative,
+    ) -> Option<(ElementOutput, CentreBowlOutput)> {
+        let Relative {
+            centre,
+            ex,
+            ey,
+            d0,
+            a,
+            w,
+        } = *rel;
+        let m = self.quadrature.moments();
+        // δ(p) = −(d0 + R·p)_z − gap; δ̇(p) = −(a + w × R·p)_z
+        let delta = [-d0[2] - self.gap, -ex[2], -ey[2]];
+        let rate = [
+            -a[2],
+            -(w[0] * ex[1] - w[1] * ex[0]),
+            -(w[0] * ey[1] - w[1] * ey[0]),
+        ];
+        let (k, c) = (self.stiffness, self.damping);
+        let press = [0, 1, 2].map(|i| k * delta[i] + c * rate[i]);
+        if m.lower_bound(delta) <= 0.0 || m.lower_bound(press) < 0.0 {
+            return None;
+        }
+        let normal = m.linear(press);
+        let [sx, sy] = m.first(press);
+        let arm = ex * sx + ey * sy;
+        let torque_j = Vec3::new(arm[1], -arm[0], 0.0);
+        let out = CentreBowlOutput {
+            normal,
+            moment: [torque_j[0], torque_j[1], torque_j[2]],
+            contact_share: m.m0,
+        };
+        let loads = ElementOutput {
+            force: mj.axes * Vec3::new(0.0, 0.0, normal),
+            torque: mj.axes * torque_j,
+            point: centre,
+            signal: normal,
+            power_loss: c * m.square(rate),
+            energy: 0.5 * k * m.square(delta),
+        };
+        Some((loads, out))
     }
 
     /// The plate's breakdown at the current marker states.
@@ -321,7 +521,7 @@ impl ElementSpec for CentreBowlSpec {
                 mu,
                 chi: chi.max(f64::MIN_POSITIVE),
             },
-            points: plate_quadrature(radius, inner.clamp(0.0, radius), rings, sectors),
+            quadrature: PlateQuadrature::annulus(radius, inner.clamp(0.0, radius), rings, sectors),
         }))
     }
 }
@@ -345,7 +545,7 @@ mod tests {
             damping: c,
             gap: 0.0,
             friction: FrictionLaw { mu, chi: 1e10 },
-            points: plate_quadrature(R, inner, rings, sectors),
+            quadrature: PlateQuadrature::annulus(R, inner, rings, sectors),
         }
     }
 
@@ -467,6 +667,62 @@ mod tests {
         }
     }
 
+    /// Catches a seated frictionless plate's closed form (sums over the quadrature's
+    /// moments) that departs from the point-by-point sum, or that is taken where a point
+    /// does not press: both markers moving, tilted, yawed and rolling, full and annular
+    /// plates, with damping; the closed form must be taken at the seated poses, equal the
+    /// sum to 1e-12 in force, moment, energy and loss, and be refused where an edge lifts.
+    #[test]
+    fn seated_closed_form_equals_the_point_sum() {
+        for (inner, z, roll, pitch, seated) in [
+            (0.0, -2e-4, 1e-4, -5e-5, true),
+            (0.05, -3e-4, -2e-4, 1e-4, true),
+            (0.0, -1e-4, 2e-3, -1e-3, false),
+        ] {
+            let e = bowl(inner, K, 3e5, 0.0, 5, 16);
+            let mj = MarkerState {
+                position: Vec3::new(0.3, -0.2, 0.9),
+                axes: rotation_from_cardan(&Vec3::new(0.01, -0.02, 0.4)),
+                velocity: Vec3::new(20.0, 0.01, -0.002),
+                omega: Vec3::new(0.05, -0.03, 0.02),
+            };
+            let mi = MarkerState {
+                position: mj.position + mj.axes * Vec3::new(0.001, -0.002, z),
+                axes: mj.axes * rotation_from_cardan(&Vec3::new(roll, pitch, 0.03)),
+                velocity: mj.velocity + Vec3::new(0.004, -0.003, 1e-4),
+                omega: mj.omega + Vec3::new(-2e-3, 4e-3, 0.3),
+            };
+            let input = ElementInput::new(0.0, &mi, &mj, &[]);
+            let rel = Relative::of(&input);
+            let (sum, sum_out) = e.summed(&mj, &rel);
+            let closed = e.seated(&mj, &rel);
+            assert_eq!(closed.is_some(), seated, "inner {inner}, roll {roll}");
+            let Some((o, out)) = closed else {
+                assert!(sum_out.contact_share < 1.0 - 1e-9);
+                continue;
+            };
+            assert!((sum_out.contact_share - 1.0).abs() < 1e-12);
+            let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-12 * scale;
+            assert!((o.force - sum.force).norm() <= 1e-12 * sum.force.norm());
+            let arm = 0.15 * sum.force.norm();
+            assert!(
+                (o.torque - sum.torque).norm() <= 1e-12 * arm,
+                "{} vs {}",
+                o.torque,
+                sum.torque
+            );
+            assert!(close(o.energy, sum.energy, sum.energy));
+            assert!(close(o.power_loss, sum.power_loss, sum.power_loss.abs()));
+            assert!(close(out.normal, sum_out.normal, sum_out.normal));
+            for k in 0..3 {
+                assert!(close(out.moment[k], sum_out.moment[k], arm));
+            }
+            assert!(sum.power_loss > 0.0 && sum.torque.norm() > 1.0);
+            // and the element takes the closed form
+            assert_eq!(e.evaluate(&input), o);
+        }
+    }
+
     /// Catches a plate that does not carry its load uniformly or has a spurious moment.
     #[test]
     fn seated_plate_carries_load_uniformly() {
@@ -522,7 +778,7 @@ mod tests {
             }
         }
         CentreBowl {
-            points,
+            quadrature: PlateQuadrature::new(points),
             ..plate(0.0)
         }
     }

@@ -29,7 +29,8 @@ pub use axlebox_lenoir::{
 pub use bump_stop::{BumpStop, BumpStopSpec, BumpStopType};
 pub use bushing::{Bushing, BushingSpec, BushingType};
 pub use centre_bowl::{
-    plate_quadrature, CentreBowl, CentreBowlOutput, CentreBowlSpec, CentreBowlType, PlatePoint,
+    plate_quadrature, CentreBowl, CentreBowlOutput, CentreBowlSpec, CentreBowlType, PlateMoments,
+    PlatePoint, PlateQuadrature,
 };
 pub use coupling::{Coupling, CouplingSpec, CouplingType};
 pub use friction_spring::{FrictionSpring, FrictionSpringSpec, FrictionSpringType};
