@@ -860,6 +860,7 @@ fn integrate_segments(
                 a.error_test_failures += b.error_test_failures;
                 a.newton_iterations += b.newton_iterations;
                 a.jacobian_setups += b.jacobian_setups;
+                a.jacobian_evaluations += b.jacobian_evaluations;
                 a.rhs_evaluations += b.rhs_evaluations;
                 acc.outcome = seg.outcome;
                 acc

@@ -23,6 +23,8 @@ pub(crate) struct SystemEquations<'a, M: Matrix<T = f64>> {
     jac: RefCell<Jacobian<'a>>,
     /// Evaluations of the whole right-hand side (solver calls).
     pub rhs_calls: Cell<usize>,
+    /// Jacobian evaluations (solver calls).
+    pub jacobian_calls: Cell<usize>,
     y0: Vec<f64>,
     sparsity: M::Sparsity,
     dst: <M::V as Vector>::Index,
@@ -51,6 +53,7 @@ impl<'a, M: Matrix<T = f64>> SystemEquations<'a, M> {
             ws: RefCell::new(Workspace::new(system)),
             jac: RefCell::new(jac),
             rhs_calls: Cell::new(0),
+            jacobian_calls: Cell::new(0),
             y0: y0.to_vec(),
             sparsity,
             dst,
@@ -148,6 +151,9 @@ impl<M: Matrix<T = f64>> NonLinearOpJacobian for SystemRhs<'_, '_, M> {
     }
 
     fn jacobian_inplace(&self, x: &M::V, t: f64, y: &mut Self::M) {
+        self.eqn
+            .jacobian_calls
+            .set(self.eqn.jacobian_calls.get() + 1);
         let mut jac = self.eqn.jac.borrow_mut();
         let xs = x.clone_as_vec();
         jac.evaluate(t, &xs, None, Differences::Forward);

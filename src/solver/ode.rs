@@ -141,8 +141,11 @@ pub struct SolveInfo {
     pub error_test_failures: usize,
     /// Newton iterations.
     pub newton_iterations: usize,
-    /// Jacobian / LU set-ups.
+    /// Newton-matrix set-ups (LU factorisations).
     pub jacobian_setups: usize,
+    /// Jacobian evaluations (each set-up either reuses the last Jacobian or evaluates one;
+    /// not counted by the dense-difference reference integrator, 0 there).
+    pub jacobian_evaluations: usize,
     /// Right-hand-side evaluations, including those for Jacobians (with the structural
     /// Jacobian its element-subset evaluations count as whole right-hand sides of element
     /// work, [`super::jacobian::Jacobian::rhs_equivalents`]).
@@ -267,6 +270,7 @@ macro_rules! structural {
                 let eqn = &problem.eqn;
                 let jac_cost = eqn.jacobian_rhs_equivalents();
                 let calls = eqn.rhs_calls.get();
+                let jacobians = eqn.jacobian_calls.get();
                 match started {
                     Err(e) => Run {
                         trajectory,
@@ -279,6 +283,7 @@ macro_rules! structural {
                     },
                     Ok((result, mut info)) => {
                         info.rhs_evaluations = calls + jac_cost.round() as usize;
+                        info.jacobian_evaluations = jacobians;
                         match result {
                             Ok(()) => Run {
                                 trajectory,
@@ -393,6 +398,7 @@ where
         error_test_failures: st.number_of_error_test_failures,
         newton_iterations: st.number_of_nonlinear_solver_iterations,
         jacobian_setups: st.number_of_linear_solver_setups,
+        jacobian_evaluations: 0,
         rhs_evaluations: 0,
     };
     (r, info)
