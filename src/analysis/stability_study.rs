@@ -571,7 +571,7 @@ fn fingerprint(method: Method, s: &Scenario) -> Option<u128> {
 
 /// Expected cost rank of a case, most expensive first: a ramp-down is one run of some
 /// 200 s simulated, a transient search about ten runs of 8 s, an eigenvalue search a
-/// few settling runs of 1 s.
+/// few steady solves and linearisations.
 fn cost_rank(c: &Case) -> u8 {
     match c.method {
         Method::RampDown => 0,
