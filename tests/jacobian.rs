@@ -397,3 +397,22 @@ fn objective_elements_move_with_a_rigid_motion() {
         assert!(checked.contains(kind), "no `{kind}` element checked");
     }
 }
+
+/// Catches a run's Jacobian count that is not counted or counts the wrong thing: on a
+/// 0.2 s run of the detailed axle box, at least one Jacobian is evaluated, each evaluation
+/// is followed by a Newton-matrix set-up (so there are no more of them than set-ups), and
+/// the right-hand-side work includes what the Jacobians cost (at least one right-hand side
+/// per Newton iteration, plus one per Jacobian for its base point).
+#[test]
+fn runs_count_their_jacobian_evaluations() {
+    let sys = axlebox();
+    let y0 = sys.initial_state();
+    let settings = raildyn::solver::OdeSettings::default();
+    let run = raildyn::solver::integrate(&sys, &y0, 0.0, 0.2, 0.01, &settings, &mut |_| {});
+    assert!(matches!(run.outcome, raildyn::solver::Outcome::Completed));
+    let i = &run.info;
+    eprintln!("{i:?}");
+    assert!(i.jacobian_evaluations >= 1);
+    assert!(i.jacobian_evaluations <= i.jacobian_setups);
+    assert!(i.rhs_evaluations >= i.newton_iterations + i.jacobian_evaluations);
+}
