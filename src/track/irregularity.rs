@@ -60,7 +60,12 @@ pub struct IrregularityProfile {
     pub source: String,
     s: Vec<f64>,
     values: [Vec<f64>; 4],
-    slopes: [Vec<f64>; 4],
+    /// Per node the four values then the four spline slopes: what one evaluation reads,
+    /// side by side in memory.
+    nodes: Vec<[f64; 8]>,
+    /// First s and 1/Δs when the samples are equally spaced (to 1e-9 of Δs): the cell is
+    /// then found in O(1) instead of by bisection.
+    uniform: Option<(f64, f64)>,
 }
 
 /// Node slopes of the natural cubic spline through (s, v): the C² interpolant (de Boor,
@@ -151,12 +156,53 @@ impl IrregularityProfile {
             slopes(&s, &values[2]),
             slopes(&s, &values[3]),
         ];
+        let nodes = (0..s.len())
+            .map(|i| {
+                let mut n = [0.0; 8];
+                for k in 0..4 {
+                    n[k] = values[k][i];
+                    n[4 + k] = slopes[k][i];
+                }
+                n
+            })
+            .collect();
+        let ds = (s[s.len() - 1] - s[0]) / (s.len() - 1) as f64;
+        let uniform = s
+            .windows(2)
+            .all(|w| ((w[1] - w[0]) - ds).abs() <= 1e-9 * ds)
+            .then_some((s[0], 1.0 / ds));
         Ok(Self {
             source,
             s,
             values,
-            slopes,
+            nodes,
+            uniform,
         })
+    }
+
+    /// The cell [s_i, s_i+1] holding s (s inside the range): the last i with s_i ≤ s, at most
+    /// n − 2.
+    #[inline]
+    fn cell(&self, s: f64) -> usize {
+        let last = self.s.len() - 2;
+        match self.uniform {
+            Some((s0, inv)) => {
+                // the guess is exact but for rounding at a node: step to the right cell
+                let mut i = (((s - s0) * inv).max(0.0) as usize).min(last);
+                while i > 0 && s < self.s[i] {
+                    i -= 1;
+                }
+                while i < last && s >= self.s[i + 1] {
+                    i += 1;
+                }
+                i
+            }
+            None => self
+                .s
+                .partition_point(|x| *x <= s)
+                .saturating_sub(1)
+                .min(last),
+        }
     }
 
     /// First and last s of the samples [m].
@@ -185,11 +231,7 @@ impl IrregularityProfile {
         if !(s >= a && s <= b) {
             return (v, d);
         }
-        let i = self
-            .s
-            .partition_point(|x| *x <= s)
-            .saturating_sub(1)
-            .min(self.s.len() - 2);
+        let i = self.cell(s);
         let (s0, s1) = (self.s[i], self.s[i + 1]);
         let h = s1 - s0;
         let t = (s - s0) / h;
@@ -206,10 +248,11 @@ impl IrregularityProfile {
             -6.0 * t2 + 6.0 * t,
             3.0 * t2 - 2.0 * t,
         );
+        let (n0, n1) = (&self.nodes[i], &self.nodes[i + 1]);
         for c in Channel::ALL {
             let k = c as usize;
-            let (y0, y1) = (self.values[k][i], self.values[k][i + 1]);
-            let (m0, m1) = (self.slopes[k][i], self.slopes[k][i + 1]);
+            let (y0, y1) = (n0[k], n1[k]);
+            let (m0, m1) = (n0[4 + k], n1[4 + k]);
             v.set(c, h00 * y0 + h10 * h * m0 + h01 * y1 + h11 * h * m1);
             d.set(c, (g00 * y0 + g01 * y1) / h + g10 * m0 + g11 * m1);
         }
@@ -336,5 +379,45 @@ impl IrregularityProfile {
             return Err(InputErrors(errs));
         }
         Self::from_samples(source, s, values)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Catches an O(1) cell lookup on equally spaced samples that picks another cell than
+    /// the bisection (at the nodes, one ulp either side of them, between them and at the
+    /// ends), or that is taken on a grid that is not equally spaced: the values and slopes
+    /// must be bit for bit those of the bisection.
+    #[test]
+    fn uniform_grid_lookup_equals_the_bisection() {
+        let n = 401;
+        let ds = 0.25;
+        let s: Vec<f64> = (0..n).map(|i| 5.6 + ds * i as f64).collect();
+        let v = |f: f64| s.iter().map(|x| (f * x).sin() * 1e-3).collect::<Vec<_>>();
+        let p =
+            IrregularityProfile::from_samples("test", s.clone(), [v(0.7), v(1.3), v(2.1), v(0.4)])
+                .unwrap();
+        assert!(p.uniform.is_some());
+        let mut bisect = p.clone();
+        bisect.uniform = None;
+        let mut at = vec![s[0], s[n - 1]];
+        for &x in &s {
+            at.extend([x, x.next_up(), x.next_down(), x + 0.5 * ds, x + 0.137 * ds]);
+        }
+        for x in at {
+            let (a, b) = (p.at(x), bisect.at(x));
+            for c in Channel::ALL {
+                assert_eq!(a.0.get(c).to_bits(), b.0.get(c).to_bits(), "value at {x}");
+                assert_eq!(a.1.get(c).to_bits(), b.1.get(c).to_bits(), "slope at {x}");
+            }
+        }
+        // a grid with one uneven spacing is not taken as uniform
+        let mut s2 = s.clone();
+        s2[200] += 0.01;
+        let p2 = IrregularityProfile::from_samples("test", s2, [v(0.7), v(1.3), v(2.1), v(0.4)])
+            .unwrap();
+        assert!(p2.uniform.is_none());
     }
 }
