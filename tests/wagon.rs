@@ -296,19 +296,27 @@ fn axlebox_springs(m: &Model) -> (f64, f64, f64) {
 
 /// Catches a left/right asymmetry in the model or the rig: slanting the left side gives
 /// the mirror image of slanting the right side (wheel i1 ↔ i2), quasi-statically, in
-/// the dynamic runs with friction, and under the lateral acceleration.
+/// the dynamic runs with friction, and under the lateral acceleration. Both sides run at
+/// rtol 1e-9: the dynamic runs' settled friction depends on the integration path, and at
+/// the default 1e-8 a rounding-level change moves the tare pivots slant by up to 1.1 % of
+/// Q0 on one side and not the other (docs/wagon.md §4); at 1e-9 the mirror holds to 1e-6.
 #[test]
 fn slant_on_the_other_side_mirrors_the_results() {
     let m = embedded("y25_tare").unwrap();
-    let right = slant("tare");
-    let s = SlantSettings {
-        side: Side::Left,
-        fig42_speeds: vec![],
-        doubled_reading: false,
-        en14363: false,
-        ..SlantSettings::default()
+    let side = |side: Side| {
+        let mut s = SlantSettings {
+            side,
+            fig42_speeds: vec![],
+            doubled_reading: false,
+            en14363: false,
+            ..SlantSettings::default()
+        };
+        s.ode.rtol = 1e-9;
+        s.ode.atol_position = 1e-10;
+        s.ode.atol_velocity = 1e-7;
+        run(&m, &s, &mut |_, _| {}).unwrap()
     };
-    let left = run(&m, &s, &mut |_, _| {}).unwrap();
+    let (right, left) = (side(Side::Right), side(Side::Left));
     let mirror = |w: &str| {
         let (i, j) = w.split_at(1);
         format!("{i}{}", if j == "1" { "2" } else { "1" })
@@ -330,13 +338,7 @@ fn slant_on_the_other_side_mirrors_the_results() {
             (right.q2[k], left.q2[km], "pivots dynamic"),
             (right.q_anc[k], left.q_anc[km], "lateral acceleration"),
         ] {
-            // the dynamic runs hold friction whose settled share depends on the path to
-            // rounding level (the bowl's rim contact switches points): 0.5 % of Q0
-            let tol = if what.ends_with("dynamic") {
-                5e-3
-            } else {
-                2e-3
-            };
+            let tol = 2e-3;
             assert!(
                 (a - b).abs() < tol * right.q0[k],
                 "{what} wheel {w}: {a} vs mirrored {b}"
