@@ -4,9 +4,10 @@
 //! bisection to 0.25 m/s; target ≤ 5 s), on both cores (`laden_critical_speed_search`,
 //! what `raildyn stability` does) and sequentially (`…_sequential`, the former search and
 //! the study's per-case one), in one run. The study: Table 4.5 (laden, three conicities,
-//! each a search) as `study_table_4_5`, and with `RAILDYN_BENCH_FULL_STUDY=1` the whole
-//! study (`raildyn stability --study all --load both`, 63 cases; target ≤ 120 s; ten
-//! samples take about 20 minutes) as `study_all`.
+//! each a search) as `study_table_4_5`, and with `RAILDYN_BENCH_FULL_STUDY=1` the laden
+//! friction study (Table 4.3, `raildyn stability --load laden --study friction`) as
+//! `study_friction_laden` and the whole study (`raildyn stability --study all --load
+//! both`; ten samples take about 40 minutes) as `study_all`.
 
 use std::hint::black_box;
 
@@ -18,6 +19,9 @@ use raildyn::analysis::stability::{
 use raildyn::analysis::stability_study::{self as study, Study, StudySettings};
 use raildyn::scenario;
 use raildyn::track::frame::SpeedProfile;
+
+/// The note of a study case whose scenario the bench does not have.
+const MISSING: &str = "no scenario for";
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("stability");
@@ -57,31 +61,47 @@ fn bench(c: &mut Criterion) {
         });
     }
     // the study as `raildyn stability --study …` runs it (cases in parallel)
+    // the scenarios the study's cases name, as `raildyn stability --study` builds them: each
+    // load case on the default model and on the eq. (15) reading of the axle-box guidance
     let bases = [
         ("tare", scenario::embedded("y25_tare_straight").unwrap()),
         ("laden", laden.clone()),
+        (
+            "tare_eq15",
+            scenario::embedded("y25_tare_eq15_straight").unwrap(),
+        ),
+        (
+            "laden_eq15",
+            scenario::embedded("y25_laden_eq15_straight").unwrap(),
+        ),
     ];
     let base = |load: &str| {
         bases
             .iter()
             .find(|(l, _)| *l == load)
             .map(|(_, s)| s.clone())
-            .ok_or_else(|| {
-                raildyn::Error::analysis("stability study", format!("no load case {load}"))
-            })
+            .ok_or_else(|| raildyn::Error::analysis("stability study", format!("{MISSING} {load}")))
     };
     let settings = StudySettings {
         search: SearchSettings { start: 40.0, ..st },
         eigen_range: (5.0, 100.0),
     };
-    let mut studies = vec![("study_table_4_5", Study::Conicity)];
+    use raildyn::analysis::LoadCase;
+    let mut studies = vec![("study_table_4_5", Study::Conicity, &LoadCase::ALL[..])];
     if std::env::var_os("RAILDYN_BENCH_FULL_STUDY").is_some() {
-        studies.push(("study_all", Study::All));
+        // `raildyn stability --load laden --study friction`
+        studies.push(("study_friction_laden", Study::Friction, &[LoadCase::Laden]));
+        studies.push(("study_all", Study::All, &LoadCase::ALL[..]));
     }
-    for (name, which) in studies {
-        let cases = study::cases(which, &raildyn::analysis::LoadCase::ALL).unwrap();
+    for (name, which, loads) in studies {
+        let cases = study::cases(which, loads).unwrap();
         g.bench_function(name, |b| {
-            b.iter(|| black_box(study::run_cases(&cases, &base, &settings, &|_| {}).len()))
+            b.iter(|| {
+                let results = study::run_cases(&cases, &base, &settings, &|_| {});
+                // a case whose scenario is missing fails at once: that is no measurement
+                assert!(results.iter().all(|r| !r.note.contains(MISSING)));
+                black_box(results.len())
+            })
         });
     }
     g.finish();
