@@ -195,6 +195,20 @@ impl fmt::Display for InputErrors {
     }
 }
 
+/// TOML text read from `source` deserialised as `T`: a syntax error or a schema error (an
+/// unknown key, a wrong type, with the field path) as an input error with its line and
+/// column ([`toml_error`]).
+pub fn parse_toml<T: serde::de::DeserializeOwned>(
+    text: &str,
+    source: &str,
+) -> Result<T, InputErrors> {
+    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(source, text, &e, ""))?;
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        toml_error(source, text, e.inner(), &path)
+    })
+}
+
 /// A TOML parse or schema error as an input error: the message with its line and column
 /// in `text`, and the field path (`.` for the whole file).
 pub fn toml_error(source: &str, text: &str, e: &toml::de::Error, path: &str) -> InputErrors {

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::elements::wheel_rail::WheelRailType;
-use crate::error::{fmt_num, toml_error, InputError, InputErrors};
+use crate::error::{fmt_num, InputError, InputErrors};
 use crate::model::{self, compose::Source, Model};
 use crate::solver::OdeSettings;
 use crate::track::frame::SpeedProfile;
@@ -505,11 +505,7 @@ fn load_track(scenario: &Source, reference: &str) -> Result<TrackGeometry, Input
 /// Parse a scenario from TOML text read from `source`.
 pub fn parse(text: &str, source: &Source) -> Result<Scenario, InputErrors> {
     let name = source.display();
-    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(&name, text, &e, ""))?;
-    let file: ScenarioFile = serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        toml_error(&name, text, e.inner(), &path)
-    })?;
+    let file: ScenarioFile = crate::error::parse_toml(text, &name)?;
     resolve_file(file, source, None)
 }
 
@@ -521,11 +517,7 @@ pub fn parse_with_vehicle(
     vehicle: Model,
 ) -> Result<Scenario, InputErrors> {
     let name = source.display();
-    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(&name, text, &e, ""))?;
-    let file: ScenarioFile = serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        toml_error(&name, text, e.inner(), &path)
-    })?;
+    let file: ScenarioFile = crate::error::parse_toml(text, &name)?;
     resolve_file(file, source, Some(vehicle))
 }
 

@@ -9,7 +9,7 @@ pub mod validate;
 
 use std::path::Path;
 
-use crate::error::{toml_error, InputError, InputErrors};
+use crate::error::{InputError, InputErrors};
 use crate::system::System;
 
 pub use schema::ModelFile;
@@ -89,11 +89,7 @@ fn parse_source(text: &str, src: &compose::Source) -> Result<Model, InputErrors>
     if compose::parse_table(text, source)?.contains_key("extends") {
         return parse_composed(text, src);
     }
-    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(source, text, &e, ""))?;
-    let spec: ModelFile = serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        toml_error(source, text, e.inner(), &path)
-    })?;
+    let spec: ModelFile = crate::error::parse_toml(text, source)?;
     let system = validate::assemble(&spec, source)?;
     Ok(Model {
         source: source.to_string(),
@@ -186,11 +182,7 @@ pub fn embedded(name: &str) -> Result<Model, InputErrors> {
 /// against it, and return the model with the test attached.
 pub fn parse_study(text: &str, source: &compose::Source) -> Result<Model, InputErrors> {
     let name = source.display();
-    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(&name, text, &e, ""))?;
-    let study: schema::AxleboxStudyFile = serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        toml_error(&name, text, e.inner(), &path)
-    })?;
+    let study: schema::AxleboxStudyFile = crate::error::parse_toml(text, &name)?;
     let vehicle = study_vehicle(source, &study.vehicle)?;
     let vtext = vehicle.read().map_err(|e| {
         InputErrors(

@@ -35,7 +35,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::geometry::{Section, SectionKind, TrackGeometry};
-use crate::error::{toml_error, InputError, InputErrors};
+use crate::error::{InputError, InputErrors};
 
 /// Default gauge [mm].
 pub const DEFAULT_GAUGE_MM: f64 = 1435.0;
@@ -134,11 +134,7 @@ pub struct SectionSpec {
 
 /// Parse and validate a track from TOML text; `source` names it in errors.
 pub fn parse(text: &str, source: &str) -> Result<TrackGeometry, InputErrors> {
-    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(source, text, &e, ""))?;
-    let spec: TrackFile = serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        toml_error(source, text, e.inner(), &path)
-    })?;
+    let spec: TrackFile = crate::error::parse_toml(text, source)?;
     build(&spec, source)
 }
 

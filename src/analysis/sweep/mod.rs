@@ -248,11 +248,7 @@ pub fn parse(text: &str, name: &str, dir: &Path) -> Result<Sweep, InputErrors> {
             ));
         }
     }
-    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(name, text, &e, ""))?;
-    let f: SweepFileIn = serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        toml_error(name, text, e.inner(), &path)
-    })?;
+    let f: SweepFileIn = crate::error::parse_toml(text, name)?;
     let h = &f.sweep;
     if h.name.trim().is_empty() || h.name.chars().count() > 200 {
         return Err(one(

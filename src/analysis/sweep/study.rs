@@ -15,7 +15,7 @@ use serde::Deserialize;
 
 use crate::analysis::stability_study::{Case, Method, Reading, Study, Variant};
 use crate::analysis::LoadCase;
-use crate::error::{fmt_num, toml_error, InputError, InputErrors};
+use crate::error::{fmt_num, InputError, InputErrors};
 
 /// The built-in study's file (`raildyn stability --print-study`).
 pub const EMBEDDED: &str = include_str!("../../../sweeps/stability_study.toml");
@@ -131,11 +131,7 @@ pub fn load(path: &Path) -> Result<StudyFile, InputErrors> {
 
 /// Parse and check a study file's text read from `name`.
 pub fn parse(text: &str, name: &str) -> Result<StudyFile, InputErrors> {
-    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(name, text, &e, ""))?;
-    let f: StudyFileIn = serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        toml_error(name, text, e.inner(), &path)
-    })?;
+    let f: StudyFileIn = crate::error::parse_toml(text, name)?;
     let mut errors = Vec::new();
     let mut e = |field: String, reason: String| errors.push(InputError::new(name, field, reason));
     if f.study.name.trim().is_empty() || f.study.name.chars().count() > 200 {
