@@ -280,6 +280,34 @@ impl Relative {
     }
 }
 
+/// The element's output and the breakdown from the contact force and its moment about the
+/// plate's centre in the bowl's axes (`force_j` z: the normal force).
+#[inline]
+fn output(
+    mj: &crate::bodies::MarkerState,
+    centre: Vec3,
+    force_j: Vec3,
+    torque_j: Vec3,
+    contact_share: f64,
+    energy: f64,
+    power_loss: f64,
+) -> (ElementOutput, CentreBowlOutput) {
+    let loads = ElementOutput {
+        force: mj.axes * force_j,
+        torque: mj.axes * torque_j,
+        point: centre,
+        signal: force_j[2],
+        power_loss,
+        energy,
+    };
+    let out = CentreBowlOutput {
+        normal: force_j[2],
+        moment: [torque_j[0], torque_j[1], torque_j[2]],
+        contact_share,
+    };
+    (loads, out)
+}
+
 impl CentreBowl {
     /// Loads on `i` (force, couple about `i`'s origin, world axes) and the breakdown.
     #[inline]
@@ -309,8 +337,7 @@ impl CentreBowl {
             w,
         } = *rel;
         let (mut force_j, mut torque_j) = (Vec3::zeros(), Vec3::zeros());
-        let (mut energy, mut loss) = (0.0, 0.0);
-        let mut out = CentreBowlOutput::default();
+        let (mut energy, mut loss, mut contact_share) = (0.0, 0.0, 0.0);
         for p in self.quadrature.points() {
             let arm = ex * p.x + ey * p.y;
             let delta = -(d0[2] + arm[2]) - self.gap;
@@ -333,21 +360,9 @@ impl CentreBowl {
             torque_j += arm.cross(&local);
             energy += 0.5 * elastic * delta;
             loss += (n - elastic) * rate - (f[0] * v[0] + f[1] * v[1]);
-            out.normal += n;
-            out.contact_share += p.share;
+            contact_share += p.share;
         }
-        let force = mj.axes * force_j;
-        let torque = mj.axes * torque_j;
-        out.moment = [torque_j[0], torque_j[1], torque_j[2]];
-        let loads = ElementOutput {
-            force,
-            torque,
-            point: centre,
-            signal: out.normal,
-            power_loss: loss,
-            energy,
-        };
-        (loads, out)
+        output(mj, centre, force_j, torque_j, contact_share, energy, loss)
     }
 
     /// A frictionless plate seated at every point, in closed form: penetration δ and
@@ -386,21 +401,15 @@ impl CentreBowl {
         let normal = m.linear(press);
         let [sx, sy] = m.first(press);
         let arm = ex * sx + ey * sy;
-        let torque_j = Vec3::new(arm[1], -arm[0], 0.0);
-        let out = CentreBowlOutput {
-            normal,
-            moment: [torque_j[0], torque_j[1], torque_j[2]],
-            contact_share: m.m0,
-        };
-        let loads = ElementOutput {
-            force: mj.axes * Vec3::new(0.0, 0.0, normal),
-            torque: mj.axes * torque_j,
-            point: centre,
-            signal: normal,
-            power_loss: c * m.square(rate),
-            energy: 0.5 * k * m.square(delta),
-        };
-        Some((loads, out))
+        Some(output(
+            mj,
+            centre,
+            Vec3::new(0.0, 0.0, normal),
+            Vec3::new(arm[1], -arm[0], 0.0),
+            m.m0,
+            0.5 * k * m.square(delta),
+            c * m.square(rate),
+        ))
     }
 
     /// The plate's breakdown at the current marker states.
