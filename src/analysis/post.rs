@@ -33,6 +33,12 @@ pub fn time_mean(t: &[f64], x: &[f64]) -> Option<f64> {
 /// friction, whose oscillation centre alternates from one half-cycle to the next. A swing
 /// counts only when it exceeds `band`. `None` with fewer than two extrema.
 pub fn extremum_frequency(t: &[f64], x: &[f64], band: f64) -> Option<f64> {
+    extremum_swings(t, x, band).map(|(f, _)| f)
+}
+
+/// [`extremum_frequency`] and the number of half-cycles (swings) it was measured over: one
+/// swing is two extrema, not yet an oscillation (a relaxation with a dip at its start).
+pub fn extremum_swings(t: &[f64], x: &[f64], band: f64) -> Option<(f64, usize)> {
     if t.len() < 3 {
         return None;
     }
@@ -70,7 +76,7 @@ pub fn extremum_frequency(t: &[f64], x: &[f64], band: f64) -> Option<f64> {
         return None;
     }
     let n = ext.len() - 1;
-    Some(n as f64 / (2.0 * (ext[n].0 - ext[0].0)))
+    Some((n as f64 / (2.0 * (ext[n].0 - ext[0].0)), n))
 }
 
 /// Relative deviation (ours − reference) / reference, in percent.

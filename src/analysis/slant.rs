@@ -13,7 +13,7 @@
 
 use serde::Serialize;
 
-use super::post::{extremum_frequency, time_mean};
+use super::post::{extremum_swings, time_mean};
 use super::statics::{field, RigSystem};
 use crate::elements::{Element, ElementInput};
 use crate::error::InputErrors;
@@ -728,7 +728,9 @@ fn friction_state(rs: &RigSystem, t: f64, y: &[f64]) -> Vec<FrictionState> {
 /// The averaging window of a hold [s]: a whole number of periods of the residual
 /// oscillation (the body roll on the sidebearer springs, which the friction-locked
 /// primary suspension leaves lightly damped) when one can be found, so that the mean
-/// removes it; otherwise `fallback`.
+/// removes it; otherwise `fallback`. An oscillation needs a whole period (two swings): a
+/// slow relaxation of the friction-held loads with a dip at the start of the hold has
+/// one swing, whose "period" (twice the hold) would leave no room for the drift check.
 fn averaging_window(t: &[f64], q: &[Vec<f64>], q0: &[f64], fallback: f64, tolerance: f64) -> f64 {
     // the wheel that swings most
     let swing = |k: usize| {
@@ -745,8 +747,8 @@ fn averaging_window(t: &[f64], q: &[Vec<f64>], q0: &[f64], fallback: f64, tolera
         return fallback;
     }
     let x: Vec<f64> = q.iter().map(|r| r[k]).collect();
-    match extremum_frequency(t, &x, 1e-3 * q0[k]) {
-        Some(f) if f > 0.0 && f.is_finite() => {
+    match extremum_swings(t, &x, 1e-3 * q0[k]) {
+        Some((f, swings)) if swings >= 2 && f > 0.0 && f.is_finite() => {
             let period = 1.0 / f;
             period * (fallback / period).floor().max(1.0)
         }
@@ -1166,4 +1168,45 @@ pub fn run(
         runs,
         settings: s.clone(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::averaging_window;
+
+    /// Samples of `f` at 1 kHz over [0, `span`] as one wheel's load history.
+    fn history(span: f64, f: impl Fn(f64) -> f64) -> (Vec<f64>, Vec<Vec<f64>>) {
+        let t: Vec<f64> = (0..=(span * 1e3) as usize)
+            .map(|k| k as f64 * 1e-3)
+            .collect();
+        let q = t.iter().map(|&ti| vec![f(ti)]).collect();
+        (t, q)
+    }
+
+    #[test]
+    fn the_window_spans_whole_periods_of_a_residual_oscillation() {
+        let q0 = 26_524.0;
+        let period = 1.0 / 1.7;
+        let (t, q) = history(6.0, |ti| {
+            q0 + 0.05 * q0 * (-ti / 4.0).exp() * (2.0 * std::f64::consts::PI * ti / period).sin()
+        });
+        let w = averaging_window(&t, &q, &[q0], 1.0, 0.01);
+        assert!(
+            (w - period).abs() < 1e-3 * period,
+            "{w} s for a period of {period} s"
+        );
+    }
+
+    #[test]
+    fn a_relaxation_is_averaged_over_the_fallback_window() {
+        // the friction-held loads creep toward their equilibrium after a dip at the start
+        // of the hold, with one late ripple past the band: one swing, not an oscillation
+        let q0 = 26_524.0;
+        let (t, q) = history(16.0, |ti| {
+            let creep = q0 - 0.06 * q0 * (-ti / 3.0).exp() - 0.02 * q0 * (-ti / 0.05).exp();
+            let ripple = 60.0 * (-((ti - 15.8) / 0.05).powi(2)).exp();
+            creep + ripple
+        });
+        assert_eq!(averaging_window(&t, &q, &[q0], 1.0, 0.01), 1.0);
+    }
 }
