@@ -296,24 +296,21 @@ fn axlebox_springs(m: &Model) -> (f64, f64, f64) {
 
 /// Catches a left/right asymmetry in the model or the rig: slanting the left side gives
 /// the mirror image of slanting the right side (wheel i1 ↔ i2), quasi-statically, in
-/// the dynamic runs with friction, and under the lateral acceleration. Both sides run at
-/// rtol 1e-9: the dynamic runs' settled friction depends on the integration path, and at
-/// the default 1e-8 a rounding-level change moves the tare pivots slant by up to 1.1 % of
-/// Q0 on one side and not the other (docs/wagon.md §4); at 1e-9 the mirror holds to 1e-6.
+/// the dynamic runs with friction, and under the lateral acceleration, at the default
+/// integrator tolerance: the dynamic runs' settled friction depends on the integration
+/// path, and at rtol 1e-8 a rounding-level change moved the tare pivots slant by 1.1 % of
+/// Q0 on one side and not the other (docs/wagon.md §4).
 #[test]
 fn slant_on_the_other_side_mirrors_the_results() {
     let m = embedded("y25_tare").unwrap();
     let side = |side: Side| {
-        let mut s = SlantSettings {
+        let s = SlantSettings {
             side,
             fig42_speeds: vec![],
             doubled_reading: false,
             en14363: false,
             ..SlantSettings::default()
         };
-        s.ode.rtol = 1e-9;
-        s.ode.atol_position = 1e-10;
-        s.ode.atol_velocity = 1e-7;
         run(&m, &s, &mut |_, _| {}).unwrap()
     };
     let (right, left) = (side(Side::Right), side(Side::Left));

@@ -158,13 +158,14 @@ impl Default for SlantSettings {
             settle_tolerance: 0.01,
             quasi_static_steps: 12,
             rig: RigSettings::default(),
-            // rtol 1e-8: at 1e-6 the dynamic tare bogie twist of wheel 41 jumped by 0.76 %
-            // of Q0 with the rounding (docs/wagon.md §4); 1e-8 is within 1e-4 of Q0 of
-            // 1e-9 and costs no measurable time
+            // rtol 1e-9: the dynamic runs' settled friction depends on the integration
+            // path; at 1e-8 a rounding-level change moved the tare pivots slant by 1.1 %
+            // of Q0 on one side only, at 1e-9 the sides mirror to rounding and 1e-10 moves
+            // the figures by 0.04 % of Q0, at the same cost (docs/wagon.md §4)
             ode: OdeSettings {
-                rtol: 1e-8,
-                atol_position: 1e-9,
-                atol_velocity: 1e-6,
+                rtol: 1e-9,
+                atol_position: 1e-10,
+                atol_velocity: 1e-7,
                 ..OdeSettings::default()
             },
             dt_out: 1e-3,
