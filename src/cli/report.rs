@@ -35,15 +35,16 @@ pub struct Args {
     /// DIR` or of an earlier report (`report/stability`).
     #[arg(long, value_name = "DIR", conflicts_with = "quick")]
     pub stability: Option<PathBuf>,
-    /// Skip the stability study (about 4½ min on 2 cores); the report says it is missing.
+    /// Skip the stability study (about 3½ min on 2 cores); the report says it is missing.
     #[arg(long)]
     pub quick: bool,
 }
 
-/// Progress of the report's stages on stderr.
+/// Progress of the report's stages on stderr (stages may run on two threads: each line is
+/// whole, numbered in the order the stages started).
 struct Stages {
     total: usize,
-    done: usize,
+    started: std::sync::atomic::AtomicUsize,
     start: Instant,
 }
 
@@ -51,20 +52,21 @@ impl Stages {
     fn new(total: usize) -> Self {
         Self {
             total,
-            done: 0,
+            started: std::sync::atomic::AtomicUsize::new(0),
             start: Instant::now(),
         }
     }
 
     /// Run one stage, with a line before and after it.
-    fn run<T>(&mut self, what: &str, f: impl FnOnce() -> Result<T>) -> Result<T> {
-        self.done += 1;
-        eprintln!("raildyn report [{}/{}] {what} …", self.done, self.total);
+    fn run<T>(&self, what: &str, f: impl FnOnce() -> Result<T>) -> Result<T> {
+        let k = 1 + self
+            .started
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        eprintln!("raildyn report [{k}/{}] {what} …", self.total);
         let t = Instant::now();
         let r = f()?;
         eprintln!(
-            "raildyn report [{}/{}] {what}: done in {:.1} s ({:.0} s in all)",
-            self.done,
+            "raildyn report [{k}/{}] {what}: done in {:.1} s ({:.0} s in all)",
             self.total,
             t.elapsed().as_secs_f64(),
             self.start.elapsed().as_secs_f64()
@@ -226,7 +228,7 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
         None => None,
     };
     let run_study_here = given.is_none() && !args.quick;
-    let mut stages = Stages::new(13 + usize::from(run_study_here));
+    let stages = Stages::new(13 + usize::from(run_study_here));
     let mut sections = Vec::new();
     let mut appendix = Vec::new();
     let mut ok = true;
@@ -292,57 +294,79 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
     })?);
     let (study_result, study_file) = if run_study_here {
         let (r, f) = stages.run(
-            "stability study (every case, about 4½ min on 2 cores)",
+            "stability study (every case, about 3½ min on 2 cores)",
             || run_stability_study(&prov),
         )?;
         (Some(r), Some(f))
     } else {
         (given, None)
     };
-    let mut stability = stages.run("running stability: baseline and root loci", || {
-        crate::report::running::stability_section(study_result.as_ref())
-            .context("running-stability section")
-    })?;
-    if let Some(f) = study_file {
-        stability.files(
-            "The study's result (`raildyn report --stability DIR` reads it again)",
-            vec![f],
-        );
-    }
-    sections.push(stability);
-    sections.push(stages.run("curving", || {
-        crate::report::running::curving_section().context("curving section")
-    })?);
-    sections.push(stages.run(
-        "flexible bogie frame: slant tests over its stiffness",
-        || {
-            let mut sweeps = Vec::new();
-            for load in LoadCase::ALL {
-                let s = crate::analysis::frame_sweep::run_sweep(
-                    load.name(),
-                    &slant_settings,
-                    &mut |_, _| {},
-                )?;
-                ok &= s
-                    .points
-                    .iter()
-                    .all(|p| p.result.completed() && p.result.settled());
-                sweeps.push(s);
-            }
-            Ok(crate::report::frame_sweep::section(&sweeps))
-        },
-    )?);
-    sections.push(stages.run("derailment on twisted track", || {
-        use crate::analysis::twist_derailment::{cases, run_case};
-        let mut results = Vec::new();
-        for c in cases(&["tare", "laden"], &[false, true]) {
-            results.push(
-                run_case(&c, &mut |_| {})
-                    .map_err(|e| anyhow::anyhow!("{}: {e}", c.scenario_name()))?,
+    // the four sections after the study are independent single-threaded computations
+    // (about 46 s together): two on each core, paired by their measured times (13 + 11 s
+    // and 15 + 9 s), pushed in their order
+    let stability_stage = || {
+        let mut stability = stages.run("running stability: baseline and root loci", || {
+            crate::report::running::stability_section(study_result.as_ref())
+                .context("running-stability section")
+        })?;
+        if let Some(f) = study_file.clone() {
+            stability.files(
+                "The study's result (`raildyn report --stability DIR` reads it again)",
+                vec![f],
             );
         }
-        Ok(crate::report::twist_derailment::TwistDerailmentReport { results: &results }.section())
-    })?);
+        Ok::<_, anyhow::Error>(stability)
+    };
+    let curving_stage = || {
+        stages.run("curving", || {
+            crate::report::running::curving_section().context("curving section")
+        })
+    };
+    let frame_stage = || {
+        stages.run(
+            "flexible bogie frame: slant tests over its stiffness",
+            || {
+                let mut sweeps = Vec::new();
+                let mut settled = true;
+                for load in LoadCase::ALL {
+                    let s = crate::analysis::frame_sweep::run_sweep(
+                        load.name(),
+                        &slant_settings,
+                        &mut |_, _| {},
+                    )?;
+                    settled &= s
+                        .points
+                        .iter()
+                        .all(|p| p.result.completed() && p.result.settled());
+                    sweeps.push(s);
+                }
+                Ok((crate::report::frame_sweep::section(&sweeps), settled))
+            },
+        )
+    };
+    let twist_stage = || {
+        stages.run("derailment on twisted track", || {
+            use crate::analysis::twist_derailment::{cases, run_case};
+            let mut results = Vec::new();
+            for c in cases(&["tare", "laden"], &[false, true]) {
+                results.push(
+                    run_case(&c, &mut |_| {})
+                        .map_err(|e| anyhow::anyhow!("{}: {e}", c.scenario_name()))?,
+                );
+            }
+            Ok(
+                crate::report::twist_derailment::TwistDerailmentReport { results: &results }
+                    .section(),
+            )
+        })
+    };
+    let ((stability, frames), (twist, curving)) = rayon::join(
+        || (stability_stage(), frame_stage()),
+        || (twist_stage(), curving_stage()),
+    );
+    let (frames, settled) = frames?;
+    ok &= settled;
+    sections.extend([stability?, curving?, frames, twist?]);
     let stability_origin = study_result
         .as_ref()
         .map_or_else(|| "skipped (--quick)".to_string(), |s| s.origin.clone());
