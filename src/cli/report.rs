@@ -229,69 +229,80 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
     };
     let run_study_here = given.is_none() && !args.quick;
     let stages = Stages::new(13 + usize::from(run_study_here));
-    let mut sections = Vec::new();
-    let mut appendix = Vec::new();
-    let mut ok = true;
     let axlebox_settings = AxleboxSettings::default();
     let models = load_models(&[])?;
-    for case in ["tare", "laden"] {
-        let responses = stages.run(&format!("axle box, {case}"), || {
-            Ok(run_case(&models, case, &axlebox_settings)?)
-        })?;
-        ok &= responses.iter().all(|r| r.completed());
-        sections.push(
-            AxleboxComparison {
-                case,
-                responses: &responses,
-            }
-            .section(),
-        );
-    }
     let slant_settings = SlantSettings::default();
-    for load in LoadCase::ALL {
-        let r = stages.run(&format!("slant tests, {}", load.name()), || {
-            let m = load_wagon(None, load)?;
-            Ok(run_study(&m, &slant_settings)?)
-        })?;
-        ok &= r.completed();
-        let cmp = SlantComparison {
-            load,
-            result: &r,
-            seed: Some(super::wagon::seed_table(load)),
-        };
-        sections.push(cmp.section());
-        appendix.push(cmp.friction_appendix());
-    }
-    sections.push(stages.run("wheel-rail contact: conicity", || {
-        let study = s1002_uic60_study().context("S1002/UIC60 equivalent conicity study")?;
-        let cases = en15302_reference_cases().context("EN 15302 Annex E reference cases")?;
-        Ok(ContactComparison {
-            study: &study,
-            cases: &cases,
+    // the rig studies (axle box, slant tests: about 3 s) beside the contact and track
+    // sections (about 4 s), one per core
+    let rig_stages = || {
+        let mut sections = Vec::new();
+        let mut appendix = Vec::new();
+        let mut completed = true;
+        for case in ["tare", "laden"] {
+            let responses = stages.run(&format!("axle box, {case}"), || {
+                Ok(run_case(&models, case, &axlebox_settings)?)
+            })?;
+            completed &= responses.iter().all(|r| r.completed());
+            sections.push(
+                AxleboxComparison {
+                    case,
+                    responses: &responses,
+                }
+                .section(),
+            );
         }
-        .section()?)
-    })?);
-    sections.push(stages.run("wheel-rail contact: geometry", || {
-        use crate::contact::conicity::{STUDY_DY, STUDY_Y_MAX};
-        use crate::contact::geometry::WheelRailPair;
-        use crate::contact::geometry_table::ContactGeometryTable;
-        use crate::contact::track_setup::TrackSetup;
-        let pair = WheelRailPair::symmetric(
-            &crate::contact::s1002::s1002(),
-            &crate::contact::rail_60e1::rail_60e1(),
-            TrackSetup::default(),
+        for load in LoadCase::ALL {
+            let r = stages.run(&format!("slant tests, {}", load.name()), || {
+                let m = load_wagon(None, load)?;
+                Ok(run_study(&m, &slant_settings)?)
+            })?;
+            completed &= r.completed();
+            let cmp = SlantComparison {
+                load,
+                result: &r,
+                seed: Some(super::wagon::seed_table(load)),
+            };
+            sections.push(cmp.section());
+            appendix.push(cmp.friction_appendix());
+        }
+        Ok::<_, anyhow::Error>((sections, appendix, completed))
+    };
+    let contact_stages = || {
+        let conicity = stages.run("wheel-rail contact: conicity", || {
+            let study = s1002_uic60_study().context("S1002/UIC60 equivalent conicity study")?;
+            let cases = en15302_reference_cases().context("EN 15302 Annex E reference cases")?;
+            Ok(ContactComparison {
+                study: &study,
+                cases: &cases,
+            }
+            .section()?)
+        })?;
+        let geometry = stages.run("wheel-rail contact: geometry", || {
+            use crate::contact::conicity::{STUDY_DY, STUDY_Y_MAX};
+            use crate::contact::geometry::WheelRailPair;
+            use crate::contact::geometry_table::ContactGeometryTable;
+            use crate::contact::track_setup::TrackSetup;
+            let pair = WheelRailPair::symmetric(
+                &crate::contact::s1002::s1002(),
+                &crate::contact::rail_60e1::rail_60e1(),
+                TrackSetup::default(),
+            )?;
+            let table = ContactGeometryTable::build(&pair, STUDY_Y_MAX, STUDY_DY)
+                .context("S1002/UIC60 contact geometry table")?;
+            Ok(crate::report::geometry::geometry_section(&pair, &table)?)
+        })?;
+        let creep = stages.run(
+            "creep forces",
+            || Ok(crate::report::creep::creep_section()?),
         )?;
-        let table = ContactGeometryTable::build(&pair, STUDY_Y_MAX, STUDY_DY)
-            .context("S1002/UIC60 contact geometry table")?;
-        Ok(crate::report::geometry::geometry_section(&pair, &table)?)
-    })?);
-    sections.push(stages.run(
-        "creep forces",
-        || Ok(crate::report::creep::creep_section()?),
-    )?);
-    sections.push(stages.run("track irregularities", || {
-        Ok(crate::report::track::irregularity_section()?)
-    })?);
+        let track = stages.run("track irregularities", || {
+            Ok(crate::report::track::irregularity_section()?)
+        })?;
+        Ok::<_, anyhow::Error>([conicity, geometry, creep, track])
+    };
+    let (rig, contact) = rayon::join(rig_stages, contact_stages);
+    let (mut sections, appendix, mut ok) = rig?;
+    sections.extend(contact?);
     let (study_result, study_file) = if run_study_here {
         let (r, f) = stages.run(
             "stability study (every case, about 3½ min on 2 cores)",
