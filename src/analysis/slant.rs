@@ -160,8 +160,9 @@ impl Default for SlantSettings {
             rig: RigSettings::default(),
             // rtol 1e-9: the dynamic runs' settled friction depends on the integration
             // path; at 1e-8 a rounding-level change moved the tare pivots slant by 1.1 %
-            // of Q0 on one side only, at 1e-9 the sides mirror to rounding and 1e-10 moves
-            // the figures by 0.04 % of Q0, at the same cost (docs/wagon.md §4)
+            // of Q0 on one side only; at 1e-9 (absolute tolerances 10× tighter) the sides
+            // mirror to rounding and the figures are within 0.11 points of Q0 of 1e-10, for
+            // about 0.1 s more per slant command (docs/wagon.md §4)
             ode: OdeSettings {
                 rtol: 1e-9,
                 atol_position: 1e-10,

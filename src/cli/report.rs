@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -44,7 +45,7 @@ pub struct Args {
 /// whole, numbered in the order the stages started).
 struct Stages {
     total: usize,
-    started: std::sync::atomic::AtomicUsize,
+    started: AtomicUsize,
     start: Instant,
 }
 
@@ -52,16 +53,14 @@ impl Stages {
     fn new(total: usize) -> Self {
         Self {
             total,
-            started: std::sync::atomic::AtomicUsize::new(0),
+            started: AtomicUsize::new(0),
             start: Instant::now(),
         }
     }
 
     /// Run one stage, with a line before and after it.
     fn run<T>(&self, what: &str, f: impl FnOnce() -> Result<T>) -> Result<T> {
-        let k = 1 + self
-            .started
-            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let k = 1 + self.started.fetch_add(1, Ordering::Relaxed);
         eprintln!("raildyn report [{k}/{}] {what} …", self.total);
         let t = Instant::now();
         let r = f()?;
@@ -233,7 +232,7 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
     let models = load_models(&[])?;
     let slant_settings = SlantSettings::default();
     // the rig studies (axle box, slant tests: about 3 s) beside the contact and track
-    // sections (about 4 s), one per core
+    // sections (about 3 s), one per core
     let rig_stages = || {
         let mut sections = Vec::new();
         let mut appendix = Vec::new();
@@ -316,17 +315,10 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
     // (about 46 s together): two on each core, paired by their measured times (13 + 11 s
     // and 15 + 9 s), pushed in their order
     let stability_stage = || {
-        let mut stability = stages.run("running stability: baseline and root loci", || {
+        stages.run("running stability: baseline and root loci", || {
             crate::report::running::stability_section(study_result.as_ref())
                 .context("running-stability section")
-        })?;
-        if let Some(f) = study_file.clone() {
-            stability.files(
-                "The study's result (`raildyn report --stability DIR` reads it again)",
-                vec![f],
-            );
-        }
-        Ok::<_, anyhow::Error>(stability)
+        })
     };
     let curving_stage = || {
         stages.run("curving", || {
@@ -375,9 +367,16 @@ pub fn run_cmd(args: Args) -> Result<ExitCode> {
         || (stability_stage(), frame_stage()),
         || (twist_stage(), curving_stage()),
     );
+    let mut stability = stability?;
+    if let Some(f) = study_file {
+        stability.files(
+            "The study's result (`raildyn report --stability DIR` reads it again)",
+            vec![f],
+        );
+    }
     let (frames, settled) = frames?;
     ok &= settled;
-    sections.extend([stability?, curving?, frames, twist?]);
+    sections.extend([stability, curving?, frames, twist?]);
     let stability_origin = study_result
         .as_ref()
         .map_or_else(|| "skipped (--quick)".to_string(), |s| s.origin.clone());
