@@ -6,7 +6,7 @@
 //! velocity (body axes). Markers are given at assembly in world coordinates of the design
 //! configuration and stored relative to their body.
 
-use crate::math::{rotation_from_cardan, Mat3, Vec3};
+use crate::math::{rotation_and_trig_from_cardan, CardanTrig, Mat3, Vec3};
 
 /// Index of a rigid body in a [`crate::system::System`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -109,6 +109,9 @@ pub struct BodyState {
     pub omega: Vec3,
     /// Angular velocity in body axes [rad/s].
     pub omega_body: Vec3,
+    /// Sines and cosines of the roll and pitch the rotation was built from (the angle
+    /// rates' terms, so the right-hand side takes them without trigonometry).
+    pub cardan_trig: CardanTrig,
 }
 
 impl Default for BodyState {
@@ -119,6 +122,7 @@ impl Default for BodyState {
             velocity: Vec3::zeros(),
             omega: Vec3::zeros(),
             omega_body: Vec3::zeros(),
+            cardan_trig: [0.0, 1.0, 0.0, 1.0],
         }
     }
 }
@@ -137,7 +141,8 @@ impl BodyState {
     #[inline]
     pub fn set_coordinates(&mut self, q: &[f64], u: &[f64]) {
         self.position = Vec3::new(q[0], q[1], q[2]);
-        self.rotation = rotation_from_cardan(&Vec3::new(q[3], q[4], q[5]));
+        (self.rotation, self.cardan_trig) =
+            rotation_and_trig_from_cardan(&Vec3::new(q[3], q[4], q[5]));
         self.set_velocities(u);
     }
 

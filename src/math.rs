@@ -12,13 +12,24 @@ pub type Vec3 = Vector3<f64>;
 /// 3×3 matrix of f64.
 pub type Mat3 = Matrix3<f64>;
 
+/// Sines and cosines of the roll φ and pitch θ of Cardan angles `[φ, θ, ψ]`:
+/// `[sin φ, cos φ, sin θ, cos θ]`, the terms [`cardan_rates_from`] needs.
+pub type CardanTrig = [f64; 4];
+
 /// Rotation matrix body→world from Cardan angles `[φ roll, θ pitch, ψ yaw]` (z-x-y sequence).
 pub fn rotation_from_cardan(angles: &Vec3) -> Mat3 {
+    rotation_and_trig_from_cardan(angles).0
+}
+
+/// [`rotation_from_cardan`] with the roll and pitch sines and cosines it computed, so
+/// that the angle rates of the same state ([`cardan_rates_from`]) need no trigonometry.
+#[inline]
+pub fn rotation_and_trig_from_cardan(angles: &Vec3) -> (Mat3, CardanTrig) {
     let (sf, cf) = angles[0].sin_cos();
     let (st, ct) = angles[1].sin_cos();
     let (sp, cp) = angles[2].sin_cos();
     // Rz(ψ)·Rx(φ)·Ry(θ), written out.
-    Mat3::new(
+    let r = Mat3::new(
         cp * ct - sp * sf * st,
         -sp * cf,
         cp * st + sp * sf * ct,
@@ -28,7 +39,8 @@ pub fn rotation_from_cardan(angles: &Vec3) -> Mat3 {
         -cf * st,
         sf,
         cf * ct,
-    )
+    );
+    (r, [sf, cf, st, ct])
 }
 
 /// Cardan angles `[φ, θ, ψ]` of a rotation matrix (inverse of [`rotation_from_cardan`]).
@@ -46,6 +58,13 @@ pub fn cardan_from_rotation(r: &Mat3) -> Vec3 {
 pub fn cardan_rates(angles: &Vec3, omega_body: &Vec3) -> Vec3 {
     let (sf, cf) = angles[0].sin_cos();
     let (st, ct) = angles[1].sin_cos();
+    cardan_rates_from(&[sf, cf, st, ct], omega_body)
+}
+
+/// [`cardan_rates`] from the angles' sines and cosines ([`rotation_and_trig_from_cardan`]).
+#[inline]
+pub fn cardan_rates_from(trig: &CardanTrig, omega_body: &Vec3) -> Vec3 {
+    let [sf, cf, st, ct] = *trig;
     let phi_dot = ct * omega_body[0] + st * omega_body[2];
     let psi_dot = (ct * omega_body[2] - st * omega_body[0]) / cf;
     let theta_dot = omega_body[1] - sf * psi_dot;

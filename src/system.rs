@@ -17,7 +17,7 @@ use crate::bodies::{BodyId, BodyState, Marker, MarkerId, MarkerState, RigidBody}
 use crate::elements::{
     Element, ElementId, ElementInput, ElementOutput, ElementSinks, ForceElement,
 };
-use crate::math::{cardan_rates, frame_from_axes, rotation_from_cardan, Mat3, Vec3};
+use crate::math::{cardan_rates_from, frame_from_axes, rotation_from_cardan, Mat3, Vec3};
 use crate::motion::TimeFunction;
 use crate::track::frame::TrackFrameState;
 use crate::track::run::{TrackRun, TrackView};
@@ -603,8 +603,8 @@ impl System {
             let qi = 6 * k;
             let ui = 6 * nb + 6 * k;
             let st = &ws.bodies[k];
-            let angles = Vec3::new(y[qi + 3], y[qi + 4], y[qi + 5]);
-            let rates = cardan_rates(&angles, &st.omega_body);
+            // the state's own roll and pitch (set from `y` by the kinematics above)
+            let rates = cardan_rates_from(&st.cardan_trig, &st.omega_body);
             dy[qi..qi + 3].copy_from_slice(st.velocity.as_slice());
             dy[qi + 3..qi + 6].copy_from_slice(rates.as_slice());
             let torque_body = st.rotation.transpose() * ws.torque[k];
