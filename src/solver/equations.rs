@@ -12,6 +12,7 @@ use diffsol::{
 };
 
 use diffsol::matrix::sparsity::MatrixSparsity;
+use diffsol::NalgebraMat;
 
 use super::jacobian::{Differences, Jacobian};
 use crate::system::{System, Workspace};
@@ -29,6 +30,8 @@ pub(crate) struct SystemEquations<'a, M: Matrix<T = f64>> {
     sparsity: M::Sparsity,
     dst: <M::V as Vector>::Index,
     src: <M::V as Vector>::Index,
+    /// Column-major places of the Jacobian's entries in a dense n × n matrix.
+    dense_places: Vec<usize>,
     values: RefCell<M::V>,
     f0: RefCell<Vec<f64>>,
     x: RefCell<Vec<f64>>,
@@ -48,6 +51,7 @@ impl<'a, M: Matrix<T = f64>> SystemEquations<'a, M> {
         let dst = sparsity.get_index(&entries, ctx.clone());
         let src = <M::V as Vector>::Index::from_vec((0..entries.len()).collect(), ctx.clone());
         let values = RefCell::new(M::V::zeros(entries.len(), ctx.clone()));
+        let dense_places = entries.iter().map(|&(i, j)| j * n + i).collect();
         Self {
             system,
             ws: RefCell::new(Workspace::new(system)),
@@ -58,6 +62,7 @@ impl<'a, M: Matrix<T = f64>> SystemEquations<'a, M> {
             sparsity,
             dst,
             src,
+            dense_places,
             values,
             f0: RefCell::new(vec![0.0; n]),
             x: RefCell::new(vec![0.0; n]),
@@ -124,7 +129,7 @@ impl<M: Matrix<T = f64>> NonLinearOp for SystemRhs<'_, '_, M> {
     }
 }
 
-impl<M: Matrix<T = f64>> NonLinearOpJacobian for SystemRhs<'_, '_, M> {
+impl<M: Matrix<T = f64> + 'static> NonLinearOpJacobian for SystemRhs<'_, '_, M> {
     /// J·v by one forward difference along v (not used by the Newton iteration, which
     /// factorises the matrix of [`Self::jacobian_inplace`]).
     fn jac_mul_inplace(&self, x: &M::V, t: f64, v: &M::V, y: &mut M::V) {
@@ -157,6 +162,16 @@ impl<M: Matrix<T = f64>> NonLinearOpJacobian for SystemRhs<'_, '_, M> {
         let mut jac = self.eqn.jac.borrow_mut();
         let xs = x.clone_as_vec();
         jac.evaluate(t, &xs, None, Differences::Forward);
+        // the dense matrix takes its entries straight to their places (diffsol's indexed
+        // copy divides twice per entry to find row and column)
+        if let Some(dense) = (y as &mut dyn std::any::Any).downcast_mut::<NalgebraMat<f64>>() {
+            write_dense(
+                dense.inner_mut().as_mut_slice(),
+                &self.eqn.dense_places,
+                jac.values(),
+            );
+            return;
+        }
         let mut values = self.eqn.values.borrow_mut();
         values.for_each_batch_host([], |v, [], _| v.copy_from_slice(jac.values()));
         y.set_data_with_indices(&self.eqn.dst, &self.eqn.src, &values);
@@ -164,6 +179,14 @@ impl<M: Matrix<T = f64>> NonLinearOpJacobian for SystemRhs<'_, '_, M> {
 
     fn jacobian_sparsity(&self) -> Option<M::Sparsity> {
         Some(self.eqn.sparsity.clone())
+    }
+}
+
+/// The Jacobian's `values` at their `places` in a dense matrix's column-major storage.
+fn write_dense(data: &mut [f64], places: &[usize], values: &[f64]) {
+    debug_assert_eq!(places.len(), values.len());
+    for (&k, &v) in places.iter().zip(values) {
+        data[k] = v;
     }
 }
 
@@ -213,4 +236,42 @@ impl<'a, M: Matrix<T = f64>> OdeEquations for SystemEquations<'a, M> {
     }
     fn set_params(&mut self, _p: &Self::V) {}
     fn get_params(&self, _p: &mut Self::V) {}
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use diffsol::{MatrixCommon, NalgebraVec};
+
+    /// Catches a dense Jacobian written to the wrong places (transposed, shifted, an entry
+    /// missed): it must equal, bit for bit, diffsol's indexed copy of the same values.
+    #[test]
+    fn dense_jacobian_lands_where_the_indexed_copy_puts_it() {
+        let m = crate::model::embedded_study("axlebox_detailed").unwrap();
+        let (spec, _) = crate::analysis::axlebox::case_spec(&m, "tare").unwrap();
+        let sys = crate::model::validate::assemble(&spec, "axlebox_detailed").unwrap();
+        let mut y0 = sys.initial_state();
+        for (k, v) in y0.iter_mut().enumerate() {
+            *v += 1e-4 * ((k as f64) * 0.7).sin();
+        }
+        let eqn = SystemEquations::<NalgebraMat<f64>>::new(&sys, &y0);
+        let n = y0.len();
+        let ctx = eqn.ctx;
+        let x = NalgebraVec::from_vec(y0.clone(), ctx);
+        let mut fast = NalgebraMat::<f64>::zeros(n, n, ctx);
+        eqn.rhs().jacobian_inplace(&x, 0.1, &mut fast);
+        let mut indexed = NalgebraMat::<f64>::zeros(n, n, ctx);
+        let values = NalgebraVec::from_vec(eqn.jac.borrow().values().to_vec(), ctx);
+        indexed.set_data_with_indices(&eqn.dst, &eqn.src, &values);
+        let (a, b) = (fast.inner(), indexed.inner());
+        let nonzero = a.iter().filter(|v| **v != 0.0).count();
+        assert!(nonzero > 3 * n, "{nonzero} non-zeros");
+        for j in 0..n {
+            for i in 0..n {
+                assert_eq!(a[(i, j)].to_bits(), b[(i, j)].to_bits(), "entry ({i}, {j})");
+            }
+        }
+        // the pattern is not symmetric, so a transposed write would be caught
+        assert!((0..n).any(|i| (0..n).any(|j| (a[(i, j)] != 0.0) != (a[(j, i)] != 0.0))));
+    }
 }
