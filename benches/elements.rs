@@ -121,6 +121,17 @@ fn bench_elements(c: &mut Criterion) {
     g.bench_function("centre_bowl_frictionless", |b| {
         b.iter(|| black_box(plain.evaluate(black_box(&on_bowl))))
     });
+    // the same, rocking: tilted so that one edge lifts (a quarter of the points), where
+    // the closed form is taken less the points that do not press
+    let rocking = MarkerState {
+        position: Vec3::new(0.0, 0.0, -1e-4),
+        axes: rotation_from_cardan(&Vec3::new(2e-3, -1e-3, 0.01)),
+        ..seated
+    };
+    let rocking = ElementInput::new(0.1, &rocking, &j, &signals);
+    g.bench_function("centre_bowl_frictionless_edge_lifted", |b| {
+        b.iter(|| black_box(plain.evaluate(black_box(&rocking))))
+    });
     g.finish();
 }
 

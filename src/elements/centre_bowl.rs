@@ -314,11 +314,90 @@ impl CentreBowl {
     fn loads(&self, input: &ElementInput<'_>) -> (ElementOutput, CentreBowlOutput) {
         let rel = Relative::of(input);
         if self.friction.mu == 0.0 {
-            if let Some(seated) = self.seated(input.j, &rel) {
-                return seated;
-            }
+            return self.frictionless(input.j, &rel);
         }
         self.summed(input.j, &rel)
+    }
+
+    /// A frictionless plate: penetration δ and closing rate δ̇ are affine in the point's
+    /// plate coordinates (the plate is rigid). Where every point presses (δ > 0 and
+    /// k·δ + c·δ̇ ≥ 0; a bound over the plate's disc shows it without visiting the points,
+    /// `all_press`) every sum over the points (normal force, its moment, elastic energy,
+    /// damping loss) is one over the quadrature's moments ([`PlateMoments`]), exact to
+    /// rounding. Elsewhere (an edge lifted, or the plate pulled by its damping) the points
+    /// are summed one by one on those affine fields, with no friction to evaluate. Equal to
+    /// the point sum of the general plate to rounding.
+    #[inline]
+    fn frictionless(
+        &self,
+        mj: &crate::bodies::MarkerState,
+        rel: &Relative,
+    ) -> (ElementOutput, CentreBowlOutput) {
+        let Relative { ex, ey, .. } = *rel;
+        let (k, c) = (self.stiffness, self.damping);
+        let fields = self.affine(rel);
+        let [delta, rate, press] = fields;
+        let m = self.quadrature.moments();
+        let (normal, sx, sy, share, energy, loss) = if self.all_press(&fields) {
+            let [sx, sy] = m.first(press);
+            let energy = 0.5 * k * m.square(delta);
+            (m.linear(press), sx, sy, m.m0, energy, c * m.square(rate))
+        } else {
+            let mut sums = [0.0; 6];
+            for p in self.quadrature.points() {
+                let d = delta[0] + delta[1] * p.x + delta[2] * p.y;
+                if d <= 0.0 {
+                    continue;
+                }
+                let r = rate[0] + rate[1] * p.x + rate[2] * p.y;
+                let elastic = p.share * k * d;
+                let n = (elastic + p.share * c * r).max(0.0);
+                sums[0] += n;
+                sums[1] += n * p.x;
+                sums[2] += n * p.y;
+                sums[3] += p.share;
+                sums[4] += 0.5 * elastic * d;
+                sums[5] += (n - elastic) * r;
+            }
+            let [n, sx, sy, share, energy, loss] = sums;
+            (n, sx, sy, share, energy, loss)
+        };
+        let arm = ex * sx + ey * sy;
+        output(
+            mj,
+            rel.centre,
+            Vec3::new(0.0, 0.0, normal),
+            Vec3::new(arm[1], -arm[0], 0.0),
+            share,
+            energy,
+            loss,
+        )
+    }
+
+    /// The affine fields over the plate, each as (value at the centre, x and y slopes):
+    /// penetration δ(p) = −(d0 + R·p)_z − gap, closing rate δ̇(p) = −(a + w × R·p)_z and
+    /// the point's pressure k·δ + c·δ̇ per unit share.
+    #[inline]
+    fn affine(&self, rel: &Relative) -> [[f64; 3]; 3] {
+        let Relative {
+            ex, ey, d0, a, w, ..
+        } = *rel;
+        let delta = [-d0[2] - self.gap, -ex[2], -ey[2]];
+        let rate = [
+            -a[2],
+            -(w[0] * ex[1] - w[1] * ex[0]),
+            -(w[0] * ey[1] - w[1] * ey[0]),
+        ];
+        let press = [0, 1, 2].map(|i| self.stiffness * delta[i] + self.damping * rate[i]);
+        [delta, rate, press]
+    }
+
+    /// True when a bound over the plate's disc shows that every point presses (δ > 0
+    /// and k·δ + c·δ̇ ≥ 0): the closed form then needs no visit of the points.
+    #[inline]
+    fn all_press(&self, [delta, _, press]: &[[f64; 3]; 3]) -> bool {
+        let m = self.quadrature.moments();
+        m.lower_bound(*delta) > 0.0 && m.lower_bound(*press) >= 0.0
     }
 
     /// The loads summed over the quadrature points one by one.
@@ -363,53 +442,6 @@ impl CentreBowl {
             contact_share += p.share;
         }
         output(mj, centre, force_j, torque_j, contact_share, energy, loss)
-    }
-
-    /// A frictionless plate seated at every point, in closed form: penetration δ and
-    /// closing rate are affine in the point's plate coordinates (the plate is rigid), so
-    /// every sum over the points (normal force, its moment, elastic energy, damping loss)
-    /// is one over the quadrature's moments ([`PlateMoments`]), exact to rounding. None
-    /// when a bound over the plate's disc cannot show that every point presses (δ > 0 and
-    /// k·δ + c·δ̇ ≥ 0): the points are then summed one by one.
-    #[inline]
-    fn seated(
-        &self,
-        mj: &crate::bodies::MarkerState,
-        rel: &Relative,
-    ) -> Option<(ElementOutput, CentreBowlOutput)> {
-        let Relative {
-            centre,
-            ex,
-            ey,
-            d0,
-            a,
-            w,
-        } = *rel;
-        let m = self.quadrature.moments();
-        // δ(p) = −(d0 + R·p)_z − gap; δ̇(p) = −(a + w × R·p)_z
-        let delta = [-d0[2] - self.gap, -ex[2], -ey[2]];
-        let rate = [
-            -a[2],
-            -(w[0] * ex[1] - w[1] * ex[0]),
-            -(w[0] * ey[1] - w[1] * ey[0]),
-        ];
-        let (k, c) = (self.stiffness, self.damping);
-        let press = [0, 1, 2].map(|i| k * delta[i] + c * rate[i]);
-        if m.lower_bound(delta) <= 0.0 || m.lower_bound(press) < 0.0 {
-            return None;
-        }
-        let normal = m.linear(press);
-        let [sx, sy] = m.first(press);
-        let arm = ex * sx + ey * sy;
-        Some(output(
-            mj,
-            centre,
-            Vec3::new(0.0, 0.0, normal),
-            Vec3::new(arm[1], -arm[0], 0.0),
-            m.m0,
-            0.5 * k * m.square(delta),
-            c * m.square(rate),
-        ))
     }
 
     /// The plate's breakdown at the current marker states.
@@ -676,17 +708,23 @@ mod tests {
         }
     }
 
-    /// Catches a seated frictionless plate's closed form (sums over the quadrature's
-    /// moments) that departs from the point-by-point sum, or that is taken where a point
-    /// does not press: both markers moving, tilted, yawed and rolling, full and annular
-    /// plates, with damping; the closed form must be taken at the seated poses, equal the
-    /// sum to 1e-12 in force, moment, energy and loss, and be refused where an edge lifts.
+    /// Catches a frictionless plate's closed form (sums over the quadrature's moments)
+    /// or its sum on the affine fields that departs from the general point-by-point sum,
+    /// or a bound that lets the points go unvisited where one does not press: both
+    /// markers moving, tilted, yawed and rolling, full and annular plates, with damping;
+    /// seated (the bound holds), an edge lifted, the plate pulled at one side by its
+    /// damping, and most of it lifted. Force, moment, energy, loss and contact area must
+    /// equal the sum to 1e-12.
     #[test]
-    fn seated_closed_form_equals_the_point_sum() {
-        for (inner, z, roll, pitch, seated) in [
-            (0.0, -2e-4, 1e-4, -5e-5, true),
-            (0.05, -3e-4, -2e-4, 1e-4, true),
-            (0.0, -1e-4, 2e-3, -1e-3, false),
+    fn frictionless_closed_form_equals_the_point_sum() {
+        // (inner radius, depth, roll, pitch, opening speed, roll rate, points not pressing)
+        for (inner, z, roll, pitch, opening, roll_rate, off) in [
+            (0.0, -2e-4, 1e-4, -5e-5, -1e-4, -2e-3, "none"),
+            (0.05, -3e-4, -2e-4, 1e-4, -1e-4, -2e-3, "none"),
+            (0.0, -1e-4, 2e-3, -1e-3, -1e-4, -2e-3, "few"),
+            (0.0, -1e-4, 0.0, 0.0, 0.5, 2.0, "few"),
+            (0.05, -1e-4, 0.0, 0.0, 0.5, 2.0, "few"),
+            (0.0, 1e-4, 3e-3, 0.0, -1e-4, -2e-3, "most"),
         ] {
             let e = bowl(inner, K, 3e5, 0.0, 5, 16);
             let mj = MarkerState {
@@ -698,22 +736,33 @@ mod tests {
             let mi = MarkerState {
                 position: mj.position + mj.axes * Vec3::new(0.001, -0.002, z),
                 axes: mj.axes * rotation_from_cardan(&Vec3::new(roll, pitch, 0.03)),
-                velocity: mj.velocity + Vec3::new(0.004, -0.003, 1e-4),
-                omega: mj.omega + Vec3::new(-2e-3, 4e-3, 0.3),
+                velocity: mj.velocity + mj.axes * Vec3::new(0.004, -0.003, opening),
+                omega: mj.omega + mj.axes * Vec3::new(roll_rate, 4e-3, 0.3),
             };
             let input = ElementInput::new(0.0, &mi, &mj, &[]);
             let rel = Relative::of(&input);
-            let (sum, sum_out) = e.summed(&mj, &rel);
-            let closed = e.seated(&mj, &rel);
-            assert_eq!(closed.is_some(), seated, "inner {inner}, roll {roll}");
-            let Some((o, out)) = closed else {
-                assert!(sum_out.contact_share < 1.0 - 1e-9);
-                continue;
+            let fields = e.affine(&rel);
+            let [delta, _, press] = fields;
+            let at = |f: [f64; 3], p: &PlatePoint| f[0] + f[1] * p.x + f[2] * p.y;
+            let points = e.quadrature.points();
+            let n_off = points
+                .iter()
+                .filter(|p| !(at(delta, p) > 0.0 && at(press, p) >= 0.0))
+                .count();
+            let lifted = points.iter().any(|p| at(delta, p) <= 0.0);
+            let found = match n_off {
+                0 => "none",
+                n if 2 * n <= points.len() => "few",
+                _ => "most",
             };
-            assert!((sum_out.contact_share - 1.0).abs() < 1e-12);
+            assert_eq!(found, off, "inner {inner}, roll {roll}: {n_off} points off");
+            assert_eq!(e.all_press(&fields), n_off == 0, "the bound, inner {inner}");
+            let (sum, sum_out) = e.summed(&mj, &rel);
+            let (o, out) = e.frictionless(&mj, &rel);
             let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-12 * scale;
-            assert!((o.force - sum.force).norm() <= 1e-12 * sum.force.norm());
-            let arm = 0.15 * sum.force.norm();
+            let force = sum.force.norm();
+            assert!((o.force - sum.force).norm() <= 1e-12 * force);
+            let arm = 0.15 * force;
             assert!(
                 (o.torque - sum.torque).norm() <= 1e-12 * arm,
                 "{} vs {}",
@@ -721,13 +770,21 @@ mod tests {
                 sum.torque
             );
             assert!(close(o.energy, sum.energy, sum.energy));
-            assert!(close(o.power_loss, sum.power_loss, sum.power_loss.abs()));
+            let loss_scale = sum.power_loss.abs().max(1e-3 * force);
+            assert!(
+                close(o.power_loss, sum.power_loss, loss_scale),
+                "{} vs {}",
+                o.power_loss,
+                sum.power_loss
+            );
             assert!(close(out.normal, sum_out.normal, sum_out.normal));
+            assert!(close(out.contact_share, sum_out.contact_share, 1.0));
+            assert_eq!(sum_out.contact_share < 1.0 - 1e-9, lifted);
             for k in 0..3 {
                 assert!(close(out.moment[k], sum_out.moment[k], arm));
             }
-            assert!(sum.power_loss > 0.0 && sum.torque.norm() > 1.0);
-            // and the element takes the closed form
+            assert!(sum.torque.norm() > 1.0 && force > 1.0);
+            // and the element takes it
             assert_eq!(e.evaluate(&input), o);
         }
     }
