@@ -35,7 +35,7 @@ use std::time::SystemTime;
 const MAGIC: &[u8; 16] = b"raildyn cache\n\0\0";
 
 /// Version of the entry layout.
-const FORMAT: u32 = 1;
+const FORMAT: u32 = 2;
 
 /// File extension of an entry.
 const EXT: &str = "rdc";
@@ -85,8 +85,28 @@ fn entry_path(dir: &Path, kind: &str, full: &str) -> PathBuf {
     dir.join(format!("{kind}-{:016x}.{EXT}", fnv1a(full.as_bytes())))
 }
 
+/// The entry checksum: 64-bit FNV-1a taken over little-endian 8-byte words (the tail byte
+/// by byte), one multiply per 8 bytes instead of per byte. Each step (xor, then a multiply
+/// by the odd FNV prime modulo 2⁶⁴) is a bijection of the running hash, so a change
+/// confined to one word or byte always changes the sum.
+fn checksum(bytes: &[u8]) -> u64 {
+    const OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+    const PRIME: u64 = 0x0000_0100_0000_01b3;
+    let mut words = bytes.chunks_exact(8);
+    let mut h = OFFSET;
+    for w in &mut words {
+        let mut b = [0u8; 8];
+        b.copy_from_slice(w);
+        h = (h ^ u64::from_le_bytes(b)).wrapping_mul(PRIME);
+    }
+    for &b in words.remainder() {
+        h = (h ^ u64::from(b)).wrapping_mul(PRIME);
+    }
+    h
+}
+
 /// The entry's bytes: magic, format, key length and text, payload length and bytes, then
-/// the FNV-1a checksum of everything before it.
+/// the [`checksum`] of everything before it.
 fn encode(full: &str, payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(payload.len() + full.len() + 48);
     out.extend_from_slice(MAGIC);
@@ -95,7 +115,7 @@ fn encode(full: &str, payload: &[u8]) -> Vec<u8> {
     out.extend_from_slice(full.as_bytes());
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     out.extend_from_slice(payload);
-    let sum = fnv1a(&out);
+    let sum = checksum(&out);
     out.extend_from_slice(&sum.to_le_bytes());
     out
 }
@@ -104,7 +124,7 @@ fn encode(full: &str, payload: &[u8]) -> Vec<u8> {
 fn decode<'a>(bytes: &'a [u8], full: &str) -> Option<&'a [u8]> {
     let body_len = bytes.len().checked_sub(8)?;
     let (body, sum) = bytes.split_at(body_len);
-    if u64::from_le_bytes(sum.try_into().ok()?) != fnv1a(body) {
+    if u64::from_le_bytes(sum.try_into().ok()?) != checksum(body) {
         return None;
     }
     let rest = body.strip_prefix(MAGIC.as_slice())?;
@@ -130,8 +150,13 @@ fn decode<'a>(bytes: &'a [u8], full: &str) -> Option<&'a [u8]> {
 pub fn load(kind: &str, key: &str) -> Option<Vec<u8>> {
     let dir = directory()?;
     let full = full_key(kind, key);
-    let bytes = fs::read(entry_path(&dir, kind, &full)).ok()?;
-    decode(&bytes, &full).map(<[u8]>::to_vec)
+    let mut bytes = fs::read(entry_path(&dir, kind, &full)).ok()?;
+    // the payload moved to the front of the buffer read, not copied into a new one
+    let payload = decode(&bytes, &full)?;
+    let (start, len) = (bytes.len() - 8 - payload.len(), payload.len());
+    bytes.truncate(start + len);
+    bytes.drain(..start);
+    Some(bytes)
 }
 
 /// Store `payload` as the entry of (`kind`, `key`); true when it was written. Written to
