@@ -121,8 +121,8 @@ fn bench_elements(c: &mut Criterion) {
     g.bench_function("centre_bowl_frictionless", |b| {
         b.iter(|| black_box(plain.evaluate(black_box(&on_bowl))))
     });
-    // the same, rocking: tilted so that one edge lifts (a quarter of the points), where
-    // the closed form is taken less the points that do not press
+    // the same, rocking: tilted so that one edge lifts, where the points are summed on
+    // the plate's affine penetration and rate fields
     let rocking = MarkerState {
         position: Vec3::new(0.0, 0.0, -1e-4),
         axes: rotation_from_cardan(&Vec3::new(2e-3, -1e-3, 0.01)),
