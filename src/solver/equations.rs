@@ -30,7 +30,8 @@ pub(crate) struct SystemEquations<'a, M: Matrix<T = f64>> {
     sparsity: M::Sparsity,
     dst: <M::V as Vector>::Index,
     src: <M::V as Vector>::Index,
-    /// Column-major places of the Jacobian's entries in a dense n × n matrix.
+    /// The entries' places `dst` as a plain list: for the dense matrix type, diffsol's own
+    /// column-major offsets into its storage.
     dense_places: Vec<usize>,
     values: RefCell<M::V>,
     f0: RefCell<Vec<f64>>,
@@ -51,7 +52,7 @@ impl<'a, M: Matrix<T = f64>> SystemEquations<'a, M> {
         let dst = sparsity.get_index(&entries, ctx.clone());
         let src = <M::V as Vector>::Index::from_vec((0..entries.len()).collect(), ctx.clone());
         let values = RefCell::new(M::V::zeros(entries.len(), ctx.clone()));
-        let dense_places = entries.iter().map(|&(i, j)| j * n + i).collect();
+        let dense_places = dst.clone_as_vec();
         Self {
             system,
             ws: RefCell::new(Workspace::new(system)),
