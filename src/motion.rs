@@ -2,6 +2,10 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Pieces a pulse's duration is cut into by [`TimeFunction::stops`]: a solver landing on
+/// every piece's end evaluates the pulse at least this often whatever its tolerance.
+pub const PULSE_PIECES: usize = 8;
+
 /// A scalar function of time with its rate, for loads and prescribed displacements.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
@@ -150,6 +154,36 @@ impl TimeFunction {
                 blend,
             } => smooth_ramp(*start, *rate, *target, *blend, t).1,
             TimeFunction::Table { points } => table_value(points, t).1,
+        }
+    }
+
+    /// Times a solver must land on to see the function's every feature, appended to `out`:
+    /// its kinks and jumps, and inside a pulse the ends of [`PULSE_PIECES`] equal pieces (a
+    /// step across a whole half-sine sees only its zero ends, one across a rectangle only
+    /// the zero after it).
+    pub fn stops(&self, out: &mut Vec<f64>) {
+        match self {
+            TimeFunction::Constant { .. } => {}
+            TimeFunction::Step { start, .. } => out.push(*start),
+            TimeFunction::Ramp { start, .. } => out.extend([*start, self.end_time()]),
+            TimeFunction::SmoothRamp {
+                start,
+                rate,
+                target,
+                blend,
+            } => {
+                let (b, tc) = smooth_ramp_phases(*rate, *target, *blend);
+                out.extend([*start, start + b, start + b + tc, start + 2.0 * b + tc]);
+            }
+            TimeFunction::HalfSine {
+                start, duration, ..
+            }
+            | TimeFunction::Pulse {
+                start, duration, ..
+            } => out.extend(
+                (0..=PULSE_PIECES).map(|k| start + duration * k as f64 / PULSE_PIECES as f64),
+            ),
+            TimeFunction::Table { points } => out.extend(points.iter().map(|p| p[0])),
         }
     }
 
@@ -386,6 +420,85 @@ mod tests {
     use super::*;
 
     /// Catches a ramp that overshoots its target or has the wrong sign of rate.
+    /// Catches a kink or jump a solver could step across: on a fine grid, wherever the
+    /// value or the rate of any kind jumps, a stop lies in that grid cell; a pulse is cut
+    /// into `PULSE_PIECES` pieces.
+    #[test]
+    fn stops_mark_every_jump_and_kink_and_cut_pulses() {
+        let fs = [
+            TimeFunction::Constant { value: 2.0 },
+            TimeFunction::Step {
+                start: 0.3,
+                value: 2.0,
+            },
+            TimeFunction::Ramp {
+                start: 0.2,
+                rate: 4.0,
+                target: -1.0,
+            },
+            TimeFunction::SmoothRamp {
+                start: 0.1,
+                rate: 2.0,
+                target: 1.0,
+                blend: 0.2,
+            },
+            TimeFunction::HalfSine {
+                start: 0.4,
+                duration: 0.05,
+                peak: 1e5,
+            },
+            TimeFunction::Pulse {
+                start: 0.4,
+                duration: 0.05,
+                value: 3.0,
+            },
+            TimeFunction::Table {
+                points: vec![[0.1, 0.0], [0.5, 1.0], [0.7, -1.0]],
+            },
+        ];
+        let dt = 1e-4;
+        for f in &fs {
+            let mut stops = Vec::new();
+            f.stops(&mut stops);
+            let near = |a: f64, b: f64| stops.iter().any(|&s| s >= a - 1e-12 && s <= b + 1e-12);
+            let (v, r) = (
+                |k: i32| f.value(k as f64 * dt),
+                |k: i32| f.rate(k as f64 * dt),
+            );
+            let small = 1e-6 * (0..10_000).map(|k| r(k).abs()).fold(1.0, f64::max);
+            for k in 1..10_000 {
+                let (a, b) = (k as f64 * dt, (k + 1) as f64 * dt);
+                // a jump: the value moves by more than its rates allow over the cell
+                let allowed = dt * r(k).abs().max(r(k + 1).abs()) * 1.5 + small * dt;
+                if (v(k + 1) - v(k)).abs() > allowed + 1e-12 {
+                    assert!(near(a, b), "{f:?}: a jump in [{a}, {b}] without a stop");
+                }
+                // a kink: the rate changes across the cell far more than across its neighbours
+                let here = (r(k + 1) - r(k)).abs();
+                let around = (r(k) - r(k - 1)).abs() + (r(k + 2) - r(k + 1)).abs();
+                if here > small && here > 2.0 * around {
+                    assert!(
+                        near(a - dt, b + dt),
+                        "{f:?}: a kink in [{a}, {b}] without a stop"
+                    );
+                }
+            }
+            if let TimeFunction::HalfSine {
+                start, duration, ..
+            }
+            | TimeFunction::Pulse {
+                start, duration, ..
+            } = f
+            {
+                let inside = stops
+                    .iter()
+                    .filter(|&&s| s >= *start && s <= start + duration)
+                    .count();
+                assert_eq!(inside, PULSE_PIECES + 1, "{f:?}: {stops:?}");
+            }
+        }
+    }
+
     #[test]
     fn ramp_reaches_target_at_rate() {
         let f = TimeFunction::Ramp {

@@ -431,6 +431,24 @@ impl System {
         self.bodies.iter().position(|b| b.name == name).map(BodyId)
     }
 
+    /// Times a run must land on to see its prescribed inputs (applied forces, ground
+    /// motions): [`TimeFunction::stops`] of each, sorted, repeats removed.
+    pub fn input_stops(&self) -> Vec<f64> {
+        let mut t = Vec::new();
+        for e in &self.elements {
+            if let Element::AppliedForce(a) = &e.element {
+                a.magnitude.stops(&mut t);
+            }
+        }
+        for m in self.motions.iter().flatten() {
+            m.displacement.stops(&mut t);
+        }
+        t.retain(|v| v.is_finite());
+        t.sort_by(f64::total_cmp);
+        t.dedup();
+        t
+    }
+
     /// Find an element by name.
     pub fn element_id(&self, name: &str) -> Option<ElementId> {
         self.elements

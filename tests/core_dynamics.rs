@@ -160,3 +160,54 @@ fn static_equilibrium_balances_weight() {
     );
     assert!(info.residual < 1e-8 * m * STANDARD_GRAVITY);
 }
+
+/// Catches stops that break a run: stops outside the run, at its ends, repeated (to
+/// round-off) or unsorted are accepted, the samples are those of the run without stops, and the states agree with it
+/// to the tolerance (the steps land on the stops, the solution is the same).
+#[test]
+fn stops_inside_a_run_keep_its_samples_and_solution() {
+    let (m, k, z0): (f64, f64, f64) = (2930.0, 1.31e6, 0.02);
+    let sys = cases::spring_mass(m, k, z0);
+    let y0 = sys.initial_state();
+    let zi = sys.q_index(BodyId(0)) + 2;
+    let s = settings(1e-7);
+    let plain = integrate(&sys, &y0, 0.0, 1.0, 1e-2, &s, &mut |_| {})
+        .completed()
+        .unwrap();
+    let stops = [
+        0.5,
+        -1.0,
+        0.25,
+        0.5,
+        0.5 + 1e-15,
+        2.0,
+        1.0,
+        1.0 - 1e-15,
+        0.0,
+        1e-15,
+        0.3330001,
+    ];
+    let stopped = raildyn::solver::integrate_with_stops(
+        &sys,
+        &y0,
+        0.0,
+        1.0,
+        1e-2,
+        &stops,
+        &s,
+        &mut |_, _| None,
+    )
+    .completed()
+    .unwrap();
+    assert_eq!(plain.trajectory.t, stopped.trajectory.t);
+    let worst = plain
+        .trajectory
+        .y
+        .iter()
+        .zip(&stopped.trajectory.y)
+        .map(|(a, b)| (a[zi] - b[zi]).abs())
+        .fold(0.0, f64::max);
+    // both within their global error at rtol 1e-7 (2.2e-7 m between them measured)
+    assert!(worst < 1e-4 * z0, "largest difference {worst} m");
+    assert!(stopped.info.steps > 0);
+}

@@ -6,13 +6,16 @@ use raildyn::model::compose::Source;
 use raildyn::scenario;
 
 fn figures(text: &str, tight: bool) -> Vec<(String, f64)> {
+    figures_scaled(text, if tight { 0.01 } else { 1.0 })
+}
+
+/// The run's figures with every tolerance scaled by `scale`.
+fn figures_scaled(text: &str, scale: f64) -> Vec<(String, f64)> {
     let mut s = scenario::parse(text, &Source::Embedded("convergence".into()))
         .unwrap_or_else(|e| panic!("{e}"));
-    if tight {
-        s.ode.rtol /= 100.0;
-        s.ode.atol_position /= 100.0;
-        s.ode.atol_velocity /= 100.0;
-    }
+    s.ode.rtol *= scale;
+    s.ode.atol_position *= scale;
+    s.ode.atol_velocity *= scale;
     let r = run(&s, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     assert!(r.failure.is_none(), "{:?}", r.failure);
     let mut f = Vec::new();
@@ -60,14 +63,37 @@ fn compare_within(a: &[(String, f64)], b: &[(String, f64)], what: &str, limit: f
     );
 }
 
+const POST_IMPULSE: &str = "name = \"post-impulse\"\nvehicle = \"y25_tare\"\ntrack = \"straight\"\nspeed = 20.0\nduration = 1.0\n\
+     [contact]\nlevel = \"conicity\"\nconicity = 0.2\nfriction = 0.3\ncreep_law = \"polach\"\n\
+     [impulse]\nwheelset = 1\npeak = 25000.0\nduration = 0.05\nstart = 0.1\n";
+
 /// Catches results that depend on the tolerance: the tare wagon after the 25 kN impulse.
 #[test]
 fn post_impulse_run_converges() {
-    check(
-        "name = \"post-impulse\"\nvehicle = \"y25_tare\"\ntrack = \"straight\"\nspeed = 20.0\nduration = 1.0\n\
-         [contact]\nlevel = \"conicity\"\nconicity = 0.2\nfriction = 0.3\ncreep_law = \"polach\"\n\
-         [impulse]\nwheelset = 1\npeak = 25000.0\nduration = 0.05\nstart = 0.1\n",
+    check(POST_IMPULSE);
+}
+
+/// The laden wagon (eq. (15) guidance) at 70 m/s after the study's 100 kN impulse, its
+/// linearised tread contact as in the embedded straight-track scenario: the start is an
+/// exact equilibrium.
+const LADEN_IMPULSE: &str = "name = \"laden impulse\"\nvehicle = \"y25_laden_eq15\"\ntrack = \"straight\"\nspeed = 70.0\nduration = 1.0\n\
+     [contact]\nlevel = \"conicity\"\nconicity = 0.2\nfriction = 0.3\ncreep_law = \"polach\"\n\
+     contact_angle = 0.0444\ncontact_angle_coefficient = 12.66\n\
+     [impulse]\nwheelset = 1\npeak = 100000.0\nduration = 0.05\nstart = 0.1\n";
+
+/// Catches a loose tolerance stepping over the impulse: from an exact equilibrium the
+/// error estimate is zero, the step grows to the pulse's length, and a step from a
+/// half-sine's start to its end sees its zero ends only. At 100× the default tolerances
+/// the impulse wheelset's peaks stay within 2 % of the default run's (0.8 % measured; the
+/// pulse cut by stops the solver lands on); without the stops the run sees no impulse.
+#[test]
+fn loose_tolerance_run_still_sees_the_impulse() {
+    let (loose, default) = (
+        figures_scaled(LADEN_IMPULSE, 100.0),
+        figures(LADEN_IMPULSE, false),
     );
+    // the impulse wheelset's peaks: displacement, yaw, track force
+    compare_within(&loose[..3], &default[..3], "100× looser tolerances", 0.02);
 }
 
 const IRREGULAR: &str = "name = \"irregular\"\nvehicle = \"y25_tare\"\ntrack = \"straight\"\nspeed = 20.0\nduration = 1.0\n\

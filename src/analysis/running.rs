@@ -802,7 +802,8 @@ fn apply_initial(
 
 /// Segment boundaries of the integration: 0, the impulse's start and end inside the run,
 /// the duration. A step-size controller at rest (an exact equilibrium gives a zero error
-/// estimate) would otherwise step over a short pulse.
+/// estimate) would otherwise step over a short pulse; the solver restarts at each (and
+/// lands inside the pulse on the system's input stops, [`System::input_stops`]).
 fn segment_times(s: &Scenario) -> Vec<f64> {
     let mut t = vec![0.0];
     if let Some(i) = &s.impulse {
@@ -816,8 +817,9 @@ fn segment_times(s: &Scenario) -> Vec<f64> {
     t
 }
 
-/// Integrate over consecutive segments (the solver restarted at each boundary), samples
-/// concatenated (each boundary once), counters summed, the wall-time bound shared.
+/// Integrate over consecutive segments (the solver restarted at each boundary, and landing
+/// on the system's input stops inside each), samples concatenated (each boundary once),
+/// counters summed, the wall-time bound shared.
 fn integrate_segments(
     sys: &System,
     y0: &[f64],

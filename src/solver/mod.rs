@@ -10,8 +10,8 @@ pub mod ode;
 pub use equilibrium::{solve_static, StaticInfo, StaticSettings};
 pub use jacobian::{structural_pattern, Differences, Jacobian, Pattern};
 pub use ode::{
-    integrate, integrate_monitored, JacobianScheme, LinearSolver, Method, Monitor, OdeSettings,
-    Outcome, Run, SolveInfo, Trajectory,
+    integrate, integrate_monitored, integrate_with_stops, JacobianScheme, LinearSolver, Method,
+    Monitor, OdeSettings, Outcome, Run, SolveInfo, Trajectory,
 };
 
 /// A solver that could not finish: where (time), which element blew up, and why.

@@ -106,6 +106,18 @@ impl Default for OdeSettings {
     }
 }
 
+/// Closest two stops of a run may be, relative to its time scale (max(1 s, |t|)).
+const STOP_GAP: f64 = 1e-9;
+
+/// Where a run samples its output and the times inside it its steps must land on.
+#[derive(Debug, Clone, Copy)]
+struct Schedule<'s> {
+    /// Output interval [s].
+    dt_out: f64,
+    /// Interior stops, ascending, inside (t0, t_end) [s].
+    stops: &'s [f64],
+}
+
 /// Output samples of a run: times and states (row per sample).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Trajectory {
@@ -205,7 +217,7 @@ struct JacobianCache {
 
 /// The structural-Jacobian integrator for one matrix / linear-solver pair.
 macro_rules! structural {
-    ($m:ty, $ls:ty, $system:expr, $y0:expr, $t0:expr, $t_end:expr, $dt_out:expr, $settings:expr, $progress:expr) => {{
+    ($m:ty, $ls:ty, $system:expr, $y0:expr, $t0:expr, $t_end:expr, $schedule:expr, $settings:expr, $progress:expr) => {{
         let (system, settings, t0) = ($system, $settings, $t0);
         let eqn = SystemEquations::<$m>::new(system, $y0);
         let mut trajectory = Trajectory::default();
@@ -238,7 +250,7 @@ macro_rules! structural {
                             &mut s,
                             t0,
                             $t_end,
-                            $dt_out,
+                            $schedule,
                             settings,
                             &mut trajectory,
                             $progress,
@@ -249,7 +261,7 @@ macro_rules! structural {
                             &mut s,
                             t0,
                             $t_end,
-                            $dt_out,
+                            $schedule,
                             settings,
                             &mut trajectory,
                             $progress,
@@ -260,7 +272,7 @@ macro_rules! structural {
                             &mut s,
                             t0,
                             $t_end,
-                            $dt_out,
+                            $schedule,
                             settings,
                             &mut trajectory,
                             $progress,
@@ -353,15 +365,49 @@ pub fn integrate_monitored(
     settings: &OdeSettings,
     progress: &mut Monitor<'_>,
 ) -> Run {
+    integrate_with_stops(system, y0, t0, t_end, dt_out, &[], settings, progress)
+}
+
+/// [`integrate_monitored`] with times inside the run the solver must land on (without a
+/// restart), besides the system's own ([`System::input_stops`], which every run lands
+/// on): a step never crosses one, so an input that lives between two of them (a short
+/// pulse) is evaluated there whatever the tolerance. Stops outside (t0, t_end) are
+/// ignored; the output samples are those of [`integrate`].
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_with_stops(
+    system: &System,
+    y0: &[f64],
+    t0: f64,
+    t_end: f64,
+    dt_out: f64,
+    stops: &[f64],
+    settings: &OdeSettings,
+    progress: &mut Monitor<'_>,
+) -> Run {
+    // stops closer than a nanosecond (scaled) to each other or to the ends are one point:
+    // the solver could not land on them as separate times
+    let gap = STOP_GAP * t0.abs().max(t_end.abs()).max(1.0);
+    let mut inside: Vec<f64> = stops
+        .iter()
+        .copied()
+        .chain(system.input_stops())
+        .filter(|&t| t > t0 + gap && t < t_end - gap)
+        .collect();
+    inside.sort_by(f64::total_cmp);
+    inside.dedup_by(|later, kept| *later - *kept < gap);
+    let schedule = Schedule {
+        dt_out,
+        stops: &inside,
+    };
     // the structural integrator for one matrix / linear-solver pair
     macro_rules! with {
         ($m:ty, $ls:ty) => {
-            structural!($m, $ls, system, y0, t0, t_end, dt_out, settings, progress)
+            structural!($m, $ls, system, y0, t0, t_end, schedule, settings, progress)
         };
     }
     match (settings.jacobian, settings.linear_solver) {
         (JacobianScheme::DenseFd, _) => {
-            integrate_dense_fd(system, y0, t0, t_end, dt_out, settings, progress)
+            integrate_dense_fd(system, y0, t0, t_end, schedule, settings, progress)
         }
         (JacobianScheme::Structural, LinearSolver::Blocked) => {
             let _bodies = super::linear::for_bodies(system.n_bodies());
@@ -382,7 +428,7 @@ fn drive<'a, Eqn, S>(
     solver: &mut S,
     t0: f64,
     t_end: f64,
-    dt_out: f64,
+    schedule: Schedule<'_>,
     settings: &OdeSettings,
     out: &mut Trajectory,
     progress: &mut Monitor<'_>,
@@ -391,7 +437,7 @@ where
     Eqn: diffsol::OdeEquations<T = f64> + 'a,
     S: OdeSolverMethod<'a, Eqn>,
 {
-    let r = run_loop(solver, t0, t_end, dt_out, settings, out, progress);
+    let r = run_loop(solver, t0, t_end, schedule, settings, out, progress);
     let st = solver.get_statistics();
     let info = SolveInfo {
         steps: st.number_of_steps,
@@ -411,7 +457,7 @@ fn integrate_dense_fd(
     y0: &[f64],
     t0: f64,
     t_end: f64,
-    dt_out: f64,
+    schedule: Schedule<'_>,
     settings: &OdeSettings,
     progress: &mut Monitor<'_>,
 ) -> Run {
@@ -524,7 +570,7 @@ fn integrate_dense_fd(
                         &mut s,
                         t0,
                         t_end,
-                        dt_out,
+                        schedule,
                         settings,
                         &mut trajectory,
                         progress,
@@ -554,7 +600,7 @@ fn run_loop<'a, Eqn, S>(
     solver: &mut S,
     t0: f64,
     t_end: f64,
-    dt_out: f64,
+    schedule: Schedule<'_>,
     settings: &OdeSettings,
     out: &mut Trajectory,
     progress: &mut Monitor<'_>,
@@ -565,6 +611,9 @@ where
 {
     let clock = Instant::now();
     let mut steps = 0usize;
+    let dt_out = schedule.dt_out;
+    let mut stops = schedule.stops.iter().copied();
+    let mut stop_at = stops.next().unwrap_or(t_end);
     let n_out = (((t_end - t0) / dt_out).floor() as usize).max(1);
     let sample_time = |k: usize| {
         if k >= n_out {
@@ -579,7 +628,7 @@ where
     out.t.push(t0);
     out.y.push(solver.state().y.clone_as_vec());
     next += 1;
-    if let Err(e) = solver.set_stop_time(t_end) {
+    if let Err(e) = solver.set_stop_time(stop_at) {
         return Err((t0, format!("{e}")));
     }
     loop {
@@ -635,8 +684,17 @@ where
         if let Some(stop) = progress(t_now, None) {
             return Err((t_now, stop));
         }
-        if matches!(reason, OdeSolverStopReason::TstopReached) || t_now >= t_end {
+        if t_now >= t_end
+            || (stop_at == t_end && matches!(reason, OdeSolverStopReason::TstopReached))
+        {
             return Ok(());
+        }
+        if matches!(reason, OdeSolverStopReason::TstopReached) {
+            // an interior stop reached: on to the next one, the solver's history kept
+            stop_at = stops.next().unwrap_or(t_end);
+            if let Err(e) = solver.set_stop_time(stop_at) {
+                return Err((t_now, format!("{e}")));
+            }
         }
     }
 }
