@@ -419,10 +419,9 @@ fn table_value(points: &[[f64; 2]], t: f64) -> (f64, f64) {
 mod tests {
     use super::*;
 
-    /// Catches a ramp that overshoots its target or has the wrong sign of rate.
     /// Catches a kink or jump a solver could step across: on a fine grid, wherever the
-    /// value or the rate of any kind jumps, a stop lies in that grid cell; a pulse is cut
-    /// into `PULSE_PIECES` pieces.
+    /// value or the rate of a function of any kind jumps, a stop lies in or next to that
+    /// grid cell; a pulse is cut into `PULSE_PIECES` pieces.
     #[test]
     fn stops_mark_every_jump_and_kink_and_cut_pulses() {
         let fs = [
@@ -499,6 +498,7 @@ mod tests {
         }
     }
 
+    /// Catches a ramp that overshoots its target or has the wrong sign of rate.
     #[test]
     fn ramp_reaches_target_at_rate() {
         let f = TimeFunction::Ramp {
