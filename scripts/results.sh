@@ -6,7 +6,7 @@
 #   scripts/results.sh [--check] [GROUP...]
 #
 # GROUP: slant, frame_sweep, curving, twist, stability (about 3 min on 2 cores), profile
-# (the profile-level stability study, about 20 min). Default: all but profile.
+# (the profile-level stability study, about 15 min). Default: all but profile.
 # stability_study_scan.md and stability_study_ensemble.md are measurements of the methods
 # on an older model (their first line says which) and are not regenerated.
 set -euo pipefail
