@@ -51,8 +51,9 @@ pub struct ProgrammeResult {
     pub amplitude_threshold_m: f64,
     /// One entry per dwell reached by the run.
     pub dwells: Vec<DwellMeasure>,
-    /// Stepping down: the lowest speed of the cycle hunting from the first dwell on (the
-    /// nonlinear critical speed, to the step); stepping up: the first speed with a cycle.
+    /// Stepping down: the speed of the last dwell with a cycle, every dwell below it
+    /// without one (the nonlinear critical speed, to the step); stepping up: the first
+    /// speed with a cycle.
     pub critical_speed_m_s: Option<f64>,
     /// The two dwell speeds between which the cycle dies (down) or starts (up) [m/s].
     pub bracket_m_s: Option<(f64, f64)>,
@@ -191,21 +192,38 @@ fn verdict(d: &[DwellMeasure], p: &SpeedProgramme) -> (Option<f64>, Option<(f64,
                 ),
             );
         }
-        match d.iter().position(|m| !m.cycle) {
-            Some(k) => {
-                let (lo, hi) = (d[k].speed_m_s, d[k - 1].speed_m_s);
+        // the car hunts down to the last dwell that carries a cycle; a dwell above it
+        // without a settled one (the car changing from one cycle to another within the
+        // dwell, its amplitude still moving) does not end the hunting, and the note names it
+        let last = d.iter().rposition(|m| m.cycle).unwrap_or(0);
+        let unsettled: Vec<String> = d[..last]
+            .iter()
+            .filter(|m| !m.cycle)
+            .map(|m| format!("{} m/s", m.speed_m_s))
+            .collect();
+        let aside = if unsettled.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " (no settled cycle at {}, hunting again below)",
+                unsettled.join(", ")
+            )
+        };
+        match d.get(last + 1) {
+            Some(next) => {
+                let (lo, hi) = (next.speed_m_s, d[last].speed_m_s);
                 (
                     Some(hi),
                     Some((lo, hi)),
-                    format!("the limit cycle dies between {hi} and {lo} m/s"),
+                    format!("the limit cycle dies between {hi} and {lo} m/s{aside}"),
                 )
             }
             None => (
                 None,
                 None,
                 format!(
-                    "still a limit cycle at the last speed ({} m/s)",
-                    d[d.len() - 1].speed_m_s
+                    "still a limit cycle at the last speed ({} m/s){aside}",
+                    d[last].speed_m_s
                 ),
             ),
         }
@@ -235,6 +253,57 @@ fn verdict(d: &[DwellMeasure], p: &SpeedProgramme) -> (Option<f64>, Option<(f64,
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Catches a verdict that ends the hunting at a dwell where the car only changes cycle:
+    /// stepping down, the critical speed is the last dwell with a cycle when every dwell
+    /// below has none, whatever unsettled dwell lies above it (named in the note).
+    #[test]
+    fn stepping_down_ends_at_the_last_cycle_not_at_an_unsettled_dwell() {
+        let dwell = |v: f64, cycle: bool| DwellMeasure {
+            speed_m_s: v,
+            wheelset: 1,
+            amplitudes_m: vec![(1, 5e-3)],
+            window_s: (0.0, 1.0),
+            amplitude_m: 5e-3,
+            offset_m: 0.0,
+            frequency_hz: 5.0,
+            growth: if cycle { 1.0 } else { 0.8 },
+            cycle,
+        };
+        let p = SpeedProgramme::new(vec![150.0, 130.0, 125.0, 60.0, 55.0], 10.0, 1.0);
+        let flags = [true, false, true, true, false];
+        let d: Vec<DwellMeasure> = p
+            .speeds
+            .iter()
+            .zip(flags)
+            .map(|(&v, c)| dwell(v, c))
+            .collect();
+        let (v, bracket, note) = verdict(&d, &p);
+        assert_eq!(v, Some(60.0), "{note}");
+        assert_eq!(bracket, Some((55.0, 60.0)));
+        assert!(note.contains("no settled cycle at 130 m/s"), "{note}");
+        // a cycle to the last dwell: no critical speed, the unsettled dwell still named
+        let d: Vec<DwellMeasure> = p
+            .speeds
+            .iter()
+            .zip([true, false, true, true, true])
+            .map(|(&v, c)| dwell(v, c))
+            .collect();
+        let (v, _, note) = verdict(&d, &p);
+        assert_eq!(v, None);
+        assert!(
+            note.contains("still a limit cycle") && note.contains("130 m/s"),
+            "{note}"
+        );
+        // the cycle dying at once: the first two dwells' bracket
+        let d: Vec<DwellMeasure> = p
+            .speeds
+            .iter()
+            .zip([true, false, false, false, false])
+            .map(|(&v, c)| dwell(v, c))
+            .collect();
+        assert_eq!(verdict(&d, &p).1, Some((130.0, 150.0)));
+    }
 
     /// Catches a wrong window, frequency or verdict: a record whose cycle (5 mm, 2 Hz) dies
     /// in the third of four dwells stepping down gives the third dwell's bracket, the
