@@ -53,7 +53,7 @@ pub struct ProgrammeResult {
     pub dwells: Vec<DwellMeasure>,
     /// Stepping down: the speed of the last dwell with a cycle, every dwell below it
     /// without one (the nonlinear critical speed, to the step); stepping up: the first
-    /// speed with a cycle.
+    /// speed from which every dwell carries a cycle.
     pub critical_speed_m_s: Option<f64>,
     /// The two dwell speeds between which the cycle dies (down) or starts (up) [m/s].
     pub bracket_m_s: Option<(f64, f64)>,
@@ -228,24 +228,42 @@ fn verdict(d: &[DwellMeasure], p: &SpeedProgramme) -> (Option<f64>, Option<(f64,
             ),
         }
     } else {
-        match d.iter().position(|m| m.cycle) {
-            Some(0) => (
+        // the hunting starts at the first dwell from which every dwell carries a cycle; a
+        // cycle below it that did not last is named in the note
+        let Some(last) = d.iter().rposition(|m| !m.cycle) else {
+            return (
                 None,
                 None,
                 format!(
                     "a limit cycle already at the first speed ({} m/s)",
                     first.speed_m_s
                 ),
-            ),
-            Some(k) => {
-                let (lo, hi) = (d[k - 1].speed_m_s, d[k].speed_m_s);
+            );
+        };
+        let passing: Vec<String> = d[..last]
+            .iter()
+            .filter(|m| m.cycle)
+            .map(|m| format!("{} m/s", m.speed_m_s))
+            .collect();
+        let aside = if passing.is_empty() {
+            String::new()
+        } else {
+            format!(" (a cycle that did not last at {})", passing.join(", "))
+        };
+        match d.get(last + 1) {
+            Some(onset) => {
+                let (lo, hi) = (d[last].speed_m_s, onset.speed_m_s);
                 (
                     Some(hi),
                     Some((lo, hi)),
-                    format!("a limit cycle from {hi} m/s on (none at {lo} m/s)"),
+                    format!("a limit cycle from {hi} m/s on (none at {lo} m/s){aside}"),
                 )
             }
-            None => (None, None, "no limit cycle at any speed".into()),
+            None => (
+                None,
+                None,
+                format!("no lasting limit cycle at any speed{aside}"),
+            ),
         }
     }
 }
@@ -303,6 +321,40 @@ mod tests {
             .map(|(&v, c)| dwell(v, c))
             .collect();
         assert_eq!(verdict(&d, &p).1, Some((130.0, 150.0)));
+    }
+
+    /// Catches an onset read from a cycle that did not last: stepping up, the critical
+    /// speed is the first dwell from which every dwell carries a cycle.
+    #[test]
+    fn stepping_up_starts_at_the_lasting_cycle() {
+        let p = SpeedProgramme::new(vec![40.0, 45.0, 50.0, 55.0, 60.0], 10.0, 1.0);
+        let verdict_of = |flags: [bool; 5]| {
+            let d: Vec<DwellMeasure> = p
+                .speeds
+                .iter()
+                .zip(flags)
+                .map(|(&v, cycle)| DwellMeasure {
+                    speed_m_s: v,
+                    wheelset: 1,
+                    amplitudes_m: vec![(1, 5e-3)],
+                    window_s: (0.0, 1.0),
+                    amplitude_m: 5e-3,
+                    offset_m: 0.0,
+                    frequency_hz: 5.0,
+                    growth: 1.0,
+                    cycle,
+                })
+                .collect();
+            verdict(&d, &p)
+        };
+        let (v, bracket, note) = verdict_of([false, true, false, true, true]);
+        assert_eq!((v, bracket), (Some(55.0), Some((50.0, 55.0))), "{note}");
+        assert!(note.contains("did not last at 45 m/s"), "{note}");
+        assert_eq!(verdict_of([false, false, true, true, true]).0, Some(50.0));
+        assert_eq!(verdict_of([true; 5]).0, None);
+        let (v, _, note) = verdict_of([false, true, false, false, false]);
+        assert_eq!(v, None);
+        assert!(note.contains("no lasting limit cycle"), "{note}");
     }
 
     /// Catches a wrong window, frequency or verdict: a record whose cycle (5 mm, 2 Hz) dies
