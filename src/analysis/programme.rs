@@ -175,6 +175,16 @@ fn measure_window(t: &[f64], y: &[f64], t0: f64, t1: f64, v: f64, amplitude: f64
     }
 }
 
+/// The speeds of the dwells whose `cycle` is as given, "v m/s, …" (`None`: there are none).
+fn speeds_where(d: &[DwellMeasure], cycle: bool) -> Option<String> {
+    let v: Vec<String> = d
+        .iter()
+        .filter(|m| m.cycle == cycle)
+        .map(|m| format!("{} m/s", m.speed_m_s))
+        .collect();
+    (!v.is_empty()).then(|| v.join(", "))
+}
+
 /// Critical speed, bracket and note from the dwells (see [`ProgrammeResult`]).
 fn verdict(d: &[DwellMeasure], p: &SpeedProgramme) -> (Option<f64>, Option<(f64, f64)>, String) {
     let Some(first) = d.first() else {
@@ -196,19 +206,9 @@ fn verdict(d: &[DwellMeasure], p: &SpeedProgramme) -> (Option<f64>, Option<(f64,
         // without a settled one (the car changing from one cycle to another within the
         // dwell, its amplitude still moving) does not end the hunting, and the note names it
         let last = d.iter().rposition(|m| m.cycle).unwrap_or(0);
-        let unsettled: Vec<String> = d[..last]
-            .iter()
-            .filter(|m| !m.cycle)
-            .map(|m| format!("{} m/s", m.speed_m_s))
-            .collect();
-        let aside = if unsettled.is_empty() {
-            String::new()
-        } else {
-            format!(
-                " (no settled cycle at {}, hunting again below)",
-                unsettled.join(", ")
-            )
-        };
+        let aside = speeds_where(&d[..last], false).map_or(String::new(), |v| {
+            format!(" (no settled cycle at {v}, hunting again below)")
+        });
         match d.get(last + 1) {
             Some(next) => {
                 let (lo, hi) = (next.speed_m_s, d[last].speed_m_s);
@@ -240,16 +240,9 @@ fn verdict(d: &[DwellMeasure], p: &SpeedProgramme) -> (Option<f64>, Option<(f64,
                 ),
             );
         };
-        let passing: Vec<String> = d[..last]
-            .iter()
-            .filter(|m| m.cycle)
-            .map(|m| format!("{} m/s", m.speed_m_s))
-            .collect();
-        let aside = if passing.is_empty() {
-            String::new()
-        } else {
-            format!(" (a cycle that did not last at {})", passing.join(", "))
-        };
+        let aside = speeds_where(&d[..last], true).map_or(String::new(), |v| {
+            format!(" (a cycle that did not last at {v})")
+        });
         match d.get(last + 1) {
             Some(onset) => {
                 let (lo, hi) = (d[last].speed_m_s, onset.speed_m_s);
@@ -272,41 +265,39 @@ fn verdict(d: &[DwellMeasure], p: &SpeedProgramme) -> (Option<f64>, Option<(f64,
 mod tests {
     use super::*;
 
+    /// Dwells at the programme's speeds carrying a cycle or not, as `cycle` says (a 5 mm,
+    /// 5 Hz cycle; a dwell without one still settling, growth 0.8).
+    fn dwells(p: &SpeedProgramme, cycle: &[bool]) -> Vec<DwellMeasure> {
+        p.speeds
+            .iter()
+            .zip(cycle)
+            .map(|(&v, &cycle)| DwellMeasure {
+                speed_m_s: v,
+                wheelset: 1,
+                amplitudes_m: vec![(1, 5e-3)],
+                window_s: (0.0, 1.0),
+                amplitude_m: 5e-3,
+                offset_m: 0.0,
+                frequency_hz: 5.0,
+                growth: if cycle { 1.0 } else { 0.8 },
+                cycle,
+            })
+            .collect()
+    }
+
     /// Catches a verdict that ends the hunting at a dwell where the car only changes cycle:
     /// stepping down, the critical speed is the last dwell with a cycle when every dwell
     /// below has none, whatever unsettled dwell lies above it (named in the note).
     #[test]
     fn stepping_down_ends_at_the_last_cycle_not_at_an_unsettled_dwell() {
-        let dwell = |v: f64, cycle: bool| DwellMeasure {
-            speed_m_s: v,
-            wheelset: 1,
-            amplitudes_m: vec![(1, 5e-3)],
-            window_s: (0.0, 1.0),
-            amplitude_m: 5e-3,
-            offset_m: 0.0,
-            frequency_hz: 5.0,
-            growth: if cycle { 1.0 } else { 0.8 },
-            cycle,
-        };
         let p = SpeedProgramme::new(vec![150.0, 130.0, 125.0, 60.0, 55.0], 10.0, 1.0);
-        let flags = [true, false, true, true, false];
-        let d: Vec<DwellMeasure> = p
-            .speeds
-            .iter()
-            .zip(flags)
-            .map(|(&v, c)| dwell(v, c))
-            .collect();
+        let d = dwells(&p, &[true, false, true, true, false]);
         let (v, bracket, note) = verdict(&d, &p);
         assert_eq!(v, Some(60.0), "{note}");
         assert_eq!(bracket, Some((55.0, 60.0)));
         assert!(note.contains("no settled cycle at 130 m/s"), "{note}");
         // a cycle to the last dwell: no critical speed, the unsettled dwell still named
-        let d: Vec<DwellMeasure> = p
-            .speeds
-            .iter()
-            .zip([true, false, true, true, true])
-            .map(|(&v, c)| dwell(v, c))
-            .collect();
+        let d = dwells(&p, &[true, false, true, true, true]);
         let (v, _, note) = verdict(&d, &p);
         assert_eq!(v, None);
         assert!(
@@ -314,12 +305,7 @@ mod tests {
             "{note}"
         );
         // the cycle dying at once: the first two dwells' bracket
-        let d: Vec<DwellMeasure> = p
-            .speeds
-            .iter()
-            .zip([true, false, false, false, false])
-            .map(|(&v, c)| dwell(v, c))
-            .collect();
+        let d = dwells(&p, &[true, false, false, false, false]);
         assert_eq!(verdict(&d, &p).1, Some((130.0, 150.0)));
     }
 
@@ -328,25 +314,7 @@ mod tests {
     #[test]
     fn stepping_up_starts_at_the_lasting_cycle() {
         let p = SpeedProgramme::new(vec![40.0, 45.0, 50.0, 55.0, 60.0], 10.0, 1.0);
-        let verdict_of = |flags: [bool; 5]| {
-            let d: Vec<DwellMeasure> = p
-                .speeds
-                .iter()
-                .zip(flags)
-                .map(|(&v, cycle)| DwellMeasure {
-                    speed_m_s: v,
-                    wheelset: 1,
-                    amplitudes_m: vec![(1, 5e-3)],
-                    window_s: (0.0, 1.0),
-                    amplitude_m: 5e-3,
-                    offset_m: 0.0,
-                    frequency_hz: 5.0,
-                    growth: 1.0,
-                    cycle,
-                })
-                .collect();
-            verdict(&d, &p)
-        };
+        let verdict_of = |cycle: [bool; 5]| verdict(&dwells(&p, &cycle), &p);
         let (v, bracket, note) = verdict_of([false, true, false, true, true]);
         assert_eq!((v, bracket), (Some(55.0), Some((50.0, 55.0))), "{note}");
         assert!(note.contains("did not last at 45 m/s"), "{note}");
