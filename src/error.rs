@@ -183,13 +183,31 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub struct InputErrors(pub Vec<InputError>);
 
+/// The first 12 characters of an identifier (a hash, a commit) for a message, cut on a
+/// character boundary whatever the text read from a file holds.
+pub fn short_id(id: &str) -> &str {
+    id.char_indices().nth(12).map_or(id, |(i, _)| &id[..i])
+}
+
+/// Input errors a message lists one by one; the rest are counted (a data file with a
+/// million bad rows gives a message of a screen, not of megabytes).
+pub const LISTED_INPUT_ERRORS: usize = 20;
+
 impl fmt::Display for InputErrors {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (k, e) in self.0.iter().enumerate() {
+        for (k, e) in self.0.iter().take(LISTED_INPUT_ERRORS).enumerate() {
             if k > 0 {
                 writeln!(f)?;
             }
             write!(f, "{e}")?;
+        }
+        let more = self.0.len().saturating_sub(LISTED_INPUT_ERRORS);
+        if more > 0 {
+            write!(
+                f,
+                "\n… and {more} more input error{} of the same pass",
+                if more == 1 { "" } else { "s" }
+            )?;
         }
         Ok(())
     }
@@ -296,6 +314,37 @@ mod tests {
     }
 
     use super::*;
+
+    /// Catches an identifier cut inside a character (a panic) or to the wrong length.
+    #[test]
+    fn short_ids_cut_on_characters() {
+        assert_eq!(short_id("0123456789abcdef"), "0123456789ab");
+        assert_eq!(short_id("abc"), "abc");
+        assert_eq!(short_id(""), "");
+        assert_eq!(short_id("ééééééééééééé"), "éééééééééééé");
+    }
+
+    /// Catches a message that lists every error of a huge pass, or that counts the
+    /// errors it did list: the first [`LISTED_INPUT_ERRORS`] are shown, the rest counted.
+    #[test]
+    fn long_error_lists_are_cut_and_counted() {
+        let errs = |n: usize| {
+            InputErrors(
+                (0..n)
+                    .map(|k| InputError::new("f.csv", format!("s_m[{k}]"), "bad"))
+                    .collect(),
+            )
+            .to_string()
+        };
+        let all = errs(LISTED_INPUT_ERRORS);
+        assert_eq!(all.lines().count(), LISTED_INPUT_ERRORS);
+        assert!(!all.contains("more"));
+        let one_more = errs(LISTED_INPUT_ERRORS + 1);
+        assert_eq!(one_more.lines().count(), LISTED_INPUT_ERRORS + 1);
+        assert!(one_more.ends_with("… and 1 more input error of the same pass"));
+        assert!(!one_more.contains(&format!("s_m[{LISTED_INPUT_ERRORS}]")));
+        assert!(errs(5000).len() < 2 * all.len());
+    }
 
     /// Catches an input error that loses its file and field, or a solver failure that
     /// counts as bad input, on the way into the library's one error type.

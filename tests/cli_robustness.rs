@@ -237,8 +237,9 @@ fn conicity_of_a_flat_wheel_says_why() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    // exit 1 says `error:` as every other failure does (long-fuzz finding)
     assert!(
-        stderr(&o).contains("no equivalent conicity"),
+        stderr(&o).starts_with("raildyn: error: no equivalent conicity"),
         "{}",
         stderr(&o)
     );
@@ -407,4 +408,32 @@ fn slant_json_has_no_null() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(!out.contains("null"), "{out}");
+}
+
+/// Regression: a synthesised stretch starting at s = −1e300 (its samples all round to the
+/// same s) was refused as one error per sample, a 150 kB message that named no field of
+/// the scenario; now the scenario's `s_start` is refused in one line.
+#[test]
+fn far_irregularity_start_is_one_short_error() {
+    let d = temp_dir("far-start");
+    let p = write(
+        &d,
+        "far.toml",
+        b"vehicle = \"y25_tare\"\ntrack = \"straight\"\nspeed = 20.0\nduration = 1.0\n\
+          [contact]\nlevel = \"conicity\"\nconicity = 0.2\n\
+          [irregularities.synthesis]\nspectrum = \"erri_b176_high\"\nseed = 7\n\
+          s_start = -1e300\nlength = 260.0\n",
+    );
+    let o = raildyn()
+        .args(["run", "--scenario"])
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert_bad_input(
+        &o,
+        "s_start -1e300",
+        &["far.toml", "irregularities.synthesis.s_start", "±1e7 m"],
+    );
+    assert!(stderr(&o).len() < 400, "{}", stderr(&o));
+    std::fs::remove_dir_all(&d).ok();
 }

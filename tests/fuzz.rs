@@ -1,7 +1,8 @@
 //! Fuzz suite: malformed inputs of every kind run through the built binary under a wall
 //! and a memory bound. A case fails on a panic, a signal (e.g. an allocation abort under
 //! the memory limit), a timeout, an exit code other than 0/1/2, an exit 1/2 without an
-//! error on stderr, a number of 40 digits or more in a message, exit other than 2 for an
+//! error on stderr, a number of 40 digits or more in a message, an error message longer
+//! than 16 KiB (a list of errors that grows with the input), exit other than 2 for an
 //! input outside its documented range (a numeric flag given NaN, ±inf, ±1e300 or text),
 //! or a successful run whose output holds a non-finite number (`NaN`, `inf`, a JSON
 //! `null` without its reason in a `missing` entry).

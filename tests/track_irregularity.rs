@@ -258,6 +258,40 @@ fn bad_synthesis_input_names_field() {
     let mut neg = spec(SpectrumLevel::ErriB176Low, 1, -5.0);
     neg.step = 0.0;
     assert!(neg.synthesize("s.toml").is_err());
+    // a start so far out that its samples round to one another: refused by its own field,
+    // in one line, not as one rejected sample per row of the synthesised profile
+    for s_start in [-1e300, 1e300, 2e7, f64::INFINITY] {
+        let mut far = spec(SpectrumLevel::ErriB176Low, 1, 100.0);
+        far.s_start = s_start;
+        let e = far.synthesize("s.toml").unwrap_err();
+        assert_eq!(e.0.len(), 1, "{s_start}: {e}");
+        assert_eq!(e.0[0].field, "irregularities.synthesis.s_start");
+    }
+    let mut edge = spec(SpectrumLevel::ErriB176Low, 1, 100.0);
+    edge.s_start = -1e7;
+    assert!(edge.synthesize("s.toml").is_ok());
+}
+
+/// Catches an error message that grows with the input: a measured file whose every row
+/// is out of order gives the first rows' errors and the count of the rest.
+#[test]
+fn a_file_of_bad_rows_gives_a_bounded_message() {
+    let rows: String = (0..100_000).map(|k| format!("{},1\n", -k)).collect();
+    let e =
+        IrregularityProfile::parse_csv(&format!("s_m,level_mm\n{rows}"), "bad.csv").unwrap_err();
+    assert_eq!(e.0.len(), 99_999, "every bad row is kept for a caller");
+    let text = e.to_string();
+    let listed = raildyn::error::LISTED_INPUT_ERRORS;
+    assert_eq!(text.lines().count(), listed + 1, "{text}");
+    assert!(text.contains("s_m[1]") && text.contains(&format!("s_m[{listed}]")));
+    assert!(!text.contains(&format!("s_m[{}]", listed + 1)));
+    assert!(
+        text.ends_with(&format!(
+            "and {} more input errors of the same pass",
+            99_999 - listed
+        )),
+        "{text}"
+    );
 }
 
 /// Regression: the synthesis grew with length² (100 km ran for minutes) and a length of

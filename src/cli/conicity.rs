@@ -339,7 +339,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     if study.conicity.iter().all(Option::is_none) {
         let _ = writeln!(
             std::io::stderr(),
-            "raildyn: no equivalent conicity at any amplitude: {}",
+            "raildyn: error: no equivalent conicity at any amplitude: {}",
             missing_reason(&dr, amplitudes[0], a.y_max)
         );
         return Ok(ExitCode::from(1));

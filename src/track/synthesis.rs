@@ -169,8 +169,16 @@ impl SynthesisSpec {
                 ),
             ));
         }
-        if !self.s_start.is_finite() {
-            errs.push(InputError::new(source, f("s_start"), "must be finite"));
+        // as a scenario's start: within ±1e7 m, where the 0.25 m samples stay distinct
+        if !(self.s_start.is_finite() && self.s_start.abs() <= 1e7) {
+            errs.push(InputError::new(
+                source,
+                f("s_start"),
+                format!(
+                    "must be a distance within ±1e7 m, got {}",
+                    fmt_num(self.s_start)
+                ),
+            ));
         }
         if self.wavelength_min >= self.wavelength_max {
             errs.push(InputError::new(

@@ -60,6 +60,10 @@ fn long_number(text: &str) -> Option<&str> {
         .find(|t| t.len() >= 40)
 }
 
+/// Longest error message accepted [bytes]: a message lists a screen of errors, however
+/// many the input has.
+pub const MAX_ERROR_BYTES: usize = 16 << 10;
+
 /// Memory limit of each run (virtual memory, KiB).
 pub const MEMORY_LIMIT_KIB: u64 = 4 << 20;
 
@@ -123,6 +127,15 @@ pub fn run_case(case: &Case, dir: &Path, timeout: Duration) -> Result<i32, Strin
             "panic: {}",
             stderr.lines().take(3).collect::<Vec<_>>().join(" | ")
         ));
+    }
+    if let Some(at) = stderr.find("error:") {
+        let message = stderr.len() - at;
+        if message > MAX_ERROR_BYTES {
+            return Err(format!(
+                "an error message of {message} bytes: {}",
+                tail(&stderr)
+            ));
+        }
     }
     if let Some(n) = long_number(&stderr) {
         return Err(format!(
