@@ -84,7 +84,9 @@ fn merge(dirs: &[&Path], out: Option<&Path>) -> std::process::Output {
 
 /// Catches shards that compute other figures than the whole sweep, a merge that drops
 /// a run's measures or a point, results without their provenance, and a merge that
-/// accepts a missing shard or a shard of another sweep.
+/// accepts a missing shard or a shard of another sweep. Regression (fuzz): a point list
+/// edited apart from the shards' hashes panicked in the merge, a value edited to null was
+/// merged and printed as null, and a multibyte hash was cut inside a character.
 #[test]
 fn sharded_sweep_merges_to_the_unsharded_figures() {
     let d = temp_dir("sweep-shards");
@@ -172,6 +174,46 @@ fn sharded_sweep_merges_to_the_unsharded_figures() {
     let o = merge(&[refs[0], refs[1], refs[1], refs[2]], None);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("given twice"), "{}", stderr(&o));
+    // an edited point list (a point's hash no shard ran) and a sweep hash of multibyte
+    // characters: bad input naming the file and field, not a panic
+    let edited = |name: &str, from: &Path, edit: &dyn Fn(&mut serde_json::Value)| {
+        let to = d.join(name);
+        std::fs::create_dir_all(&to).unwrap();
+        std::fs::copy(from.join("points.jsonl"), to.join("points.jsonl")).unwrap();
+        let mut m: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(from.join("sweep.json")).unwrap())
+                .unwrap();
+        edit(&mut m);
+        std::fs::write(to.join("sweep.json"), m.to_string()).unwrap();
+        to
+    };
+    let renamed = edited("renamed", refs[0], &|m| {
+        m["points"][4]["hash"] = "xyz".into()
+    });
+    let o = merge(&[&renamed, refs[1], refs[2]], None);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("points[4].hash") && stderr(&o).contains("no result in any shard"),
+        "{}",
+        stderr(&o)
+    );
+    let nulled = edited("nulled", refs[0], &|m| {
+        m["points"][3]["values"]["speed"] = serde_json::Value::Null
+    });
+    let o = merge(&[&nulled, refs[1], refs[2]], None);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("points[3].values.speed") && stderr(&o).contains("null"),
+        "{}",
+        stderr(&o)
+    );
+    let accents = edited("accents", refs[2], &|m| {
+        m["sweep_hash"] = "aéééééééééééé".into()
+    });
+    let o = merge(&[refs[0], refs[1], &accents], None);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("different sweeps"), "{}", stderr(&o));
     // an incomplete shard: a line lost
     let lines = std::fs::read_to_string(refs[1].join("points.jsonl")).unwrap();
     let short: Vec<&str> = lines.lines().skip(1).collect();

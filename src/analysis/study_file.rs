@@ -286,7 +286,7 @@ pub fn merge(files: &[(String, StudyResults)]) -> Result<StudyResults, InputErro
                     b.0.as_deref().unwrap_or("?"),
                     b.1.as_deref().map_or(String::new(), |c| format!(
                         " (commit {})",
-                        &c[..12.min(c.len())]
+                        crate::error::short_id(c)
                     ))
                 )
             };

@@ -77,9 +77,9 @@ pub fn run_cmd(a: Args) -> Result<ExitCode> {
             Some(format!(
                 "holds sweep `{}` (hash {}), not `{}` (hash {}) of {}",
                 m.sweep,
-                &m.sweep_hash[..12],
+                crate::error::short_id(&m.sweep_hash),
                 sw.name,
-                &sw.hash[..12],
+                crate::error::short_id(&sw.hash),
                 a.file.display()
             ))
         } else if m.shard != shard {

@@ -205,7 +205,27 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, InputErrors> {
             ),
         ));
     }
+    // a sweep writes its values from TOML, which has no null: a null is an edit
+    for (i, p) in m.points.iter().enumerate() {
+        if let Some((column, _)) = p.values.iter().find(|(_, v)| holds_null(v)) {
+            return Err(one(
+                &format!("points[{i}].values.{column}"),
+                "null is not a value a sweep writes (the file was edited): run the shard again"
+                    .into(),
+            ));
+        }
+    }
     Ok(m)
+}
+
+/// Whether `v` is or holds a JSON null.
+fn holds_null(v: &serde_json::Value) -> bool {
+    match v {
+        serde_json::Value::Null => true,
+        serde_json::Value::Array(a) => a.iter().any(holds_null),
+        serde_json::Value::Object(o) => o.values().any(holds_null),
+        _ => false,
+    }
 }
 
 /// The finished points of the shard in `dir` by hash, and the length of the file's
@@ -377,9 +397,9 @@ pub fn merge(dirs: &[PathBuf]) -> Result<Merged, InputErrors> {
                 format!(
                     "a shard of sweep `{}` (hash {}), not of `{}` (hash {}) as {name0}: shards of different sweeps cannot be merged",
                     m.sweep,
-                    &m.sweep_hash[..12.min(m.sweep_hash.len())],
+                    crate::error::short_id(&m.sweep_hash),
                     first.sweep,
-                    &first.sweep_hash[..12.min(first.sweep_hash.len())]
+                    crate::error::short_id(&first.sweep_hash)
                 ),
             );
         } else if m.raildyn != first.raildyn || m.commit != first.commit {
@@ -389,7 +409,7 @@ pub fn merge(dirs: &[PathBuf]) -> Result<Merged, InputErrors> {
                     m.raildyn,
                     m.commit.as_deref().map_or(String::new(), |c| format!(
                         " (commit {})",
-                        &c[..12.min(c.len())]
+                        crate::error::short_id(c)
                     ))
                 )
             };
@@ -478,14 +498,28 @@ pub fn merge(dirs: &[PathBuf]) -> Result<Merged, InputErrors> {
             ));
         }
     }
-    if !errors.is_empty() {
-        return Err(InputErrors(errors));
-    }
     let mut owner: BTreeMap<&str, (usize, &Record)> = BTreeMap::new();
     for (_, m, r) in &shards {
         for (h, rec) in r {
             owner.entry(h.as_str()).or_insert((m.shard.k, rec));
         }
+    }
+    // a point list edited apart from the shards' hashes names a point no shard ran
+    for (i, p) in first.points.iter().enumerate() {
+        if !owner.contains_key(p.hash.as_str()) {
+            errors.push(InputError::new(
+                &name0,
+                format!("points[{i}].hash"),
+                format!(
+                    "point {} (hash {}) has no result in any shard: the point list does not match the shards' points (an edited file, or one of another sweep)",
+                    p.index,
+                    crate::error::short_id(&p.hash)
+                ),
+            ));
+        }
+    }
+    if !errors.is_empty() {
+        return Err(InputErrors(errors));
     }
     let mut seen = std::collections::BTreeSet::new();
     let points = first
@@ -663,7 +697,7 @@ pub fn markdown(m: &Merged) -> String {
         m.raildyn,
         m.commit.as_deref().map_or(String::new(), |c| format!(
             " (commit {})",
-            &c[..12.min(c.len())]
+            crate::error::short_id(c)
         )),
         m.shards.len(),
         m.points.len(),
