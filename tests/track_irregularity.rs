@@ -225,7 +225,8 @@ fn same_seed_bit_identical_different_seed_differs() {
     assert!(d.samples(Channel::Level).1.iter().all(|v| *v == 0.0));
 }
 
-/// Catches NaN or negative PSD parameters and inconsistent bands accepted.
+/// Catches NaN or negative PSD parameters, inconsistent bands, and a start or step whose
+/// samples round onto one another accepted.
 #[test]
 fn bad_synthesis_input_names_field() {
     let mut sp = spec(SpectrumLevel::ErriB176Low, 1, 100.0);
@@ -270,16 +271,35 @@ fn bad_synthesis_input_names_field() {
     let mut edge = spec(SpectrumLevel::ErriB176Low, 1, 100.0);
     edge.s_start = -1e7;
     assert!(edge.synthesize("s.toml").is_ok());
+    // a step finer than a millimetre is refused by its field; a millimetre at the far
+    // start gives distinct samples
+    let mut fine = spec(SpectrumLevel::ErriB176Low, 1, 0.5);
+    (fine.step, fine.wavelength_min, fine.wavelength_max) = (1e-9, 3e-9, 1.0);
+    let e = fine.synthesize("s.toml").unwrap_err().0;
+    assert_eq!(e[0].field, "irregularities.synthesis.step", "{e:?}");
+    (fine.step, fine.wavelength_min, fine.s_start) = (1e-3, 3e-3, 1e7);
+    assert!(fine.synthesize("s.toml").is_ok());
 }
 
-/// Catches an error message that grows with the input: a measured file whose every row
-/// is out of order gives the first rows' errors and the count of the rest.
+/// Catches errors that grow with the input: a measured file whose every row is out of
+/// order gives the first rows' errors and the count of the rest, in memory and on screen.
 #[test]
 fn a_file_of_bad_rows_gives_a_bounded_message() {
     let rows: String = (0..100_000).map(|k| format!("{},1\n", -k)).collect();
     let e =
         IrregularityProfile::parse_csv(&format!("s_m,level_mm\n{rows}"), "bad.csv").unwrap_err();
-    assert_eq!(e.0.len(), 99_999, "every bad row is kept for a caller");
+    // the first rows one by one, then one error counting the rest
+    let listed_rows = raildyn::track::irregularity::LISTED_ROWS;
+    assert_eq!(e.0.len(), listed_rows + 1);
+    assert_eq!(e.0[listed_rows - 1].field, format!("s_m[{listed_rows}]"));
+    assert!(
+        e.0[listed_rows]
+            .reason
+            .contains(&format!("and {} more rows", 99_999 - listed_rows)),
+        "{}",
+        e.0[listed_rows].reason
+    );
+    // and the message lists a screen of them
     let text = e.to_string();
     let listed = raildyn::error::LISTED_INPUT_ERRORS;
     assert_eq!(text.lines().count(), listed + 1, "{text}");
@@ -288,7 +308,7 @@ fn a_file_of_bad_rows_gives_a_bounded_message() {
     assert!(
         text.ends_with(&format!(
             "and {} more input errors of the same pass",
-            99_999 - listed
+            listed_rows + 1 - listed
         )),
         "{text}"
     );

@@ -107,6 +107,10 @@ fn slopes(s: &[f64], v: &[f64]) -> Vec<f64> {
     m
 }
 
+/// Rows out of order a file's errors name one by one; the rest are counted in one error
+/// (the errors of a file of millions of bad rows would take gigabytes).
+pub const LISTED_ROWS: usize = 100;
+
 impl IrregularityProfile {
     /// Build from samples; `s` strictly increasing and every value finite (checked, with
     /// errors naming `field_prefix[i]`).
@@ -124,19 +128,34 @@ impl IrregularityProfile {
                 format!("needs at least 2 samples, got {}", s.len()),
             ));
         }
-        for (i, w) in s.windows(2).enumerate() {
-            if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) {
-                errs.push(InputError::new(
-                    &source,
-                    format!("s_m[{}]", i + 1),
-                    format!(
-                        "s must increase strictly: {} after {} (data row {})",
-                        w[1],
-                        w[0],
-                        i + 2
-                    ),
-                ));
-            }
+        let out_of_order = |w: &[f64]| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater);
+        let disordered = s.windows(2).filter(|w| out_of_order(w)).count();
+        for (i, w) in s
+            .windows(2)
+            .enumerate()
+            .filter(|(_, w)| out_of_order(w))
+            .take(LISTED_ROWS)
+        {
+            errs.push(InputError::new(
+                &source,
+                format!("s_m[{}]", i + 1),
+                format!(
+                    "s must increase strictly: {} after {} (data row {})",
+                    w[1],
+                    w[0],
+                    i + 2
+                ),
+            ));
+        }
+        if disordered > LISTED_ROWS {
+            errs.push(InputError::new(
+                &source,
+                "s_m",
+                format!(
+                    "and {} more rows where s does not increase",
+                    disordered - LISTED_ROWS
+                ),
+            ));
         }
         for (c, v) in Channel::ALL.iter().zip(values.iter()) {
             if v.len() != s.len() {

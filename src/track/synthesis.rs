@@ -96,6 +96,9 @@ fn default_wavelength_max() -> f64 {
 /// step; the four channels and their spline take about 0.5 GB).
 pub const MAX_SAMPLES: usize = 4_000_000;
 
+/// Finest sample step of a synthesis [m] (1 mm).
+pub const MIN_STEP: f64 = 1e-3;
+
 /// Most harmonics per channel.
 pub const MAX_HARMONICS: usize = 100_000;
 
@@ -169,7 +172,7 @@ impl SynthesisSpec {
                 ),
             ));
         }
-        // as a scenario's start: within ±1e7 m, where the 0.25 m samples stay distinct
+        // as a scenario's start: within ±1e7 m, where samples MIN_STEP apart stay distinct
         if !(self.s_start.is_finite() && self.s_start.abs() <= 1e7) {
             errs.push(InputError::new(
                 source,
@@ -178,6 +181,15 @@ impl SynthesisSpec {
                     "must be a distance within ±1e7 m, got {}",
                     fmt_num(self.s_start)
                 ),
+            ));
+        }
+        // finer than a millimetre resolves nothing a contact patch feels, and at ±1e7 m the
+        // samples would round onto one another
+        if self.step.is_finite() && self.step > 0.0 && self.step < MIN_STEP {
+            errs.push(InputError::new(
+                source,
+                f("step"),
+                format!("must be at least {MIN_STEP} m, got {}", fmt_num(self.step)),
             ));
         }
         if self.wavelength_min >= self.wavelength_max {
