@@ -437,3 +437,33 @@ fn far_irregularity_start_is_one_short_error() {
     assert!(stderr(&o).len() < 400, "{}", stderr(&o));
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// Long-fuzz finding: a root locus from 5e-324 m/s printed the speed with its 324 digits
+/// in the progress line and the chart's title; speeds are written in exponent form there.
+#[test]
+fn root_locus_of_a_tiny_speed_prints_it_readably() {
+    let d = temp_dir("tiny-locus");
+    let o = raildyn()
+        .args([
+            "eigen",
+            "--load",
+            "tare",
+            "--speed",
+            "30",
+            "--friction",
+            "viscous",
+        ])
+        .args(["--locus", "5e-324", "40", "40", "--out"])
+        .arg(d.join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("5e-324 m/s") && !err.contains("00000000000"),
+        "{err}"
+    );
+    let svg = std::fs::read_to_string(d.join("out/root_locus.svg")).unwrap();
+    assert!(svg.contains("Root locus 5e-324–40 m/s"), "title not found");
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -131,7 +131,7 @@ fn locus(a: &Args, speeds: &[f64], dir: &std::path::Path) -> Result<()> {
     let mut rows: Vec<Vec<Cell>> = Vec::new();
     for &v in speeds {
         let r = scenario_modes(&scenario(a, Some(v))?, a.friction)
-            .map_err(|e| anyhow::anyhow!("root locus at {v} m/s: {e}"))?;
+            .map_err(|e| anyhow::anyhow!("root locus at {} m/s: {e}", super::fmt_num(v)))?;
         for m in r
             .modes
             .iter()
@@ -154,7 +154,7 @@ fn locus(a: &Args, speeds: &[f64], dir: &std::path::Path) -> Result<()> {
         if let Some(h) = &r.hunting {
             hunting.push((v, h.damping_ratio));
         }
-        pb.done(&format!("{v} m/s"));
+        pb.done(&format!("{} m/s", super::fmt_num(v)));
     }
     pb.finish();
     let csv = crate::csvfile::text(
@@ -170,7 +170,12 @@ fn locus(a: &Args, speeds: &[f64], dir: &std::path::Path) -> Result<()> {
     );
     let (lo, hi) = (speeds[0], speeds[speeds.len() - 1]);
     let root_locus = Chart::new(
-        format!("Root locus {lo}–{hi} m/s (friction {})", a.friction.name()),
+        format!(
+            "Root locus {}–{} m/s (friction {})",
+            super::fmt_num(lo),
+            super::fmt_num(hi),
+            a.friction.name()
+        ),
         "real part [1/s]",
         "frequency [Hz]",
     )

@@ -635,6 +635,15 @@ fn build(kind: &'static str, rng: &mut Rng, study: &serde_json::Value) -> Case {
                     rng.pick(&["2/3", "0/3", "4/3", "1/1e9", "x"]).to_string(),
                 ]);
             }
+            // a duration mutated to a valid long one (up to an hour per point) is a long
+            // valid sweep, not a hang: it gets the slow bound
+            c.slow = String::from_utf8_lossy(&bytes).lines().any(|l| {
+                l.trim()
+                    .strip_prefix("duration")
+                    .and_then(|r| r.trim().strip_prefix('='))
+                    .and_then(|v| v.trim().replace('_', "").parse::<f64>().ok())
+                    .is_some_and(|d| d > 1.0)
+            });
             c.files.push(("w.toml".into(), bytes));
             c
         }
