@@ -128,24 +128,24 @@ impl IrregularityProfile {
                 format!("needs at least 2 samples, got {}", s.len()),
             ));
         }
-        let out_of_order = |w: &[f64]| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater);
-        let disordered = s.windows(2).filter(|w| out_of_order(w)).count();
-        for (i, w) in s
-            .windows(2)
-            .enumerate()
-            .filter(|(_, w)| out_of_order(w))
-            .take(LISTED_ROWS)
-        {
-            errs.push(InputError::new(
-                &source,
-                format!("s_m[{}]", i + 1),
-                format!(
-                    "s must increase strictly: {} after {} (data row {})",
-                    w[1],
-                    w[0],
-                    i + 2
-                ),
-            ));
+        let mut disordered = 0;
+        for (i, w) in s.windows(2).enumerate() {
+            if w[1].partial_cmp(&w[0]) == Some(std::cmp::Ordering::Greater) {
+                continue;
+            }
+            disordered += 1;
+            if disordered <= LISTED_ROWS {
+                errs.push(InputError::new(
+                    &source,
+                    format!("s_m[{}]", i + 1),
+                    format!(
+                        "s must increase strictly: {} after {} (data row {})",
+                        w[1],
+                        w[0],
+                        i + 2
+                    ),
+                ));
+            }
         }
         if disordered > LISTED_ROWS {
             errs.push(InputError::new(
